@@ -1,0 +1,45 @@
+# swiftsage — `make quickstart` and `make test` do all set-up on a fresh machine.
+PYTHON ?= python3
+VENV   ?= .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+export WANDB_MODE ?= offline
+export WANDB_SILENT ?= true
+export HF_HUB_OFFLINE ?= 1
+export LITELLM_LOCAL_MODEL_COST_MAP ?= True
+export TOKENIZERS_PARALLELISM ?= false
+
+.PHONY: help install quickstart test test-all lint bench clean
+
+help:  ## list the targets
+	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	# torch first, alone: pip then takes the local CPU wheel instead of a CUDA build
+	$(PY) -m pip install -q torch==2.13.0
+	$(PY) -m pip install -q -e ".[dev]"
+	touch $(STAMP)
+
+install: $(STAMP)  ## create .venv and install swiftsage with pinned dependencies
+
+quickstart: install  ## install, then run the main job offline on CPU
+	$(PY) run.py data=tiny
+
+test: install  ## install, then run the default test suite (under ~10 min on 2 cores)
+	$(PY) -m pytest -m "not slow" -q
+
+test-all: install  ## every test, the slow ones too
+	$(PY) -m pytest -q
+
+lint: install  ## ruff
+	$(VENV)/bin/ruff check src recipes tests benchmarks run.py
+	$(VENV)/bin/ruff format --check src recipes tests benchmarks run.py
+
+bench: install  ## benchmarks (print their figures)
+	$(PY) benchmarks/collect.py
+
+clean:  ## remove caches (keeps artifacts/ and .venv)
+	rm -rf .pytest_cache .ruff_cache outputs

@@ -1,0 +1,26 @@
+# swiftsage's root config: a recipe and the parts it uses. Experiments
+# (conf/experiment/*.yaml, `+experiment=NAME`) override these defaults.
+defaults:
+  - _self_
+  - recipe: prepare
+  - env: scienceworld
+  - data: paper
+
+paths:
+  # artifacts are named by a hash of the config that made them and reused across runs
+  artifacts: ${oc.env:SWIFTSAGE_ARTIFACTS,artifacts}
+  outputs: ${oc.env:SWIFTSAGE_OUTPUTS,outputs}
+
+force: false      # redo a step even when its artifact already exists
+progress: true    # progress bars on long work
+
+hydra:
+  run:
+    dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
+  sweep:
+    dir: ${paths.outputs}/multirun/${hydra:runtime.choices.recipe}
+    subdir: ${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        exclude_keys: [paths.artifacts, paths.outputs, progress, force]

@@ -1,0 +1,3 @@
+# Collect oracle trajectories, down-sample, and write the K-window Swift dataset.
+_target_: recipes.prepare.prepare
+_partial_: true

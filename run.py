@@ -1,0 +1,34 @@
+"""Entry point: ``python run.py [recipe=NAME] [+experiment=NAME] [overrides…]``."""
+
+from __future__ import annotations
+
+import logging
+import sys
+from pathlib import Path
+from typing import Any
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+
+from swiftsage.config import register_schemas
+from swiftsage.errors import SwiftsageError
+
+register_schemas()
+log = logging.getLogger("swiftsage")
+
+
+@hydra.main(version_base="1.3", config_path="conf", config_name="config")
+def main(cfg: DictConfig) -> Any:
+    """Compose the config and hand it to the chosen recipe."""
+    recipe = instantiate(cfg.recipe)
+    try:
+        return recipe(cfg, Path(HydraConfig.get().runtime.output_dir))
+    except SwiftsageError as err:
+        log.error("%s", err)
+        sys.exit(1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,78 @@
+"""Typed schemas for the data-only config groups, registered with Hydra's ConfigStore.
+
+Each YAML option of a group lists the group's ``schema`` first in its ``defaults``, so a
+misspelt key or a value of the wrong type fails when the config is composed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from enum import StrEnum
+
+from hydra.core.config_store import ConfigStore
+
+from swiftsage.tasks import TASK_IDS
+
+
+class DataFormat(StrEnum):
+    """How a Swift example's input is written."""
+
+    v4 = "v4"  # the released Swift checkpoint's format, byte for byte
+    readable = "readable"  # one field per line, for people and for other models
+
+
+@dataclass
+class EnvConfig:
+    """The simulator workers and the episode settings used for evaluation."""
+
+    num_workers: int = 2
+    java_opts: list[str] = field(default_factory=lambda: ["-Xmx1g"])
+    quiet: bool = True
+    max_attempts: int = 3
+    start_timeout_s: float = 120.0
+    simplifications: str = "easy"
+    step_limit: int = 300
+    resolve_ambiguity: bool = True
+
+
+@dataclass
+class DownsampleConfig:
+    """The paper's down-sampling: per-task variation caps and dropped actions."""
+
+    seed: int = 1
+    variation_caps: dict[str, int] = field(
+        default_factory=lambda: {
+            "3-3": 100,
+            "9-1": 50,
+            "9-2": 50,
+            "9-3": 50,
+            "10-1": 50,
+            "10-2": 50,
+        }
+    )
+    drop_actions: list[str] = field(default_factory=lambda: ["look around"])
+    drop_action_prefixes: list[str] = field(default_factory=lambda: ["close door"])
+    min_steps: int = 2
+
+
+@dataclass
+class DataConfig:
+    """Which oracle trajectories to collect and how to turn them into Swift examples."""
+
+    name: str = "paper"
+    tasks: list[str] = field(default_factory=lambda: list(TASK_IDS))
+    # split -> at most this many variations per task (null: all of them)
+    splits: dict[str, int | None] = field(default_factory=lambda: {"train": None, "dev": 10})
+    simplifications: str = ""
+    collect_step_limit: int = 10_000
+    max_attempts: int = 3
+    k: int = 10
+    format: DataFormat = DataFormat.v4
+    downsample: DownsampleConfig = field(default_factory=DownsampleConfig)
+
+
+def register_schemas() -> None:
+    """Make each schema available to its group's YAML options as ``schema``."""
+    store = ConfigStore.instance()
+    store.store(group="env", name="schema", node=EnvConfig)
+    store.store(group="data", name="schema", node=DataConfig)

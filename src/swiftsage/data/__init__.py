@@ -1,0 +1,1 @@
+"""Oracle trajectories → down-sampled, K-window Swift examples."""

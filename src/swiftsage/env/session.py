@@ -1,0 +1,278 @@
+"""One ScienceWorld simulator (one JVM) with a fast, typed step API.
+
+The ``scienceworld`` package's own ``ScienceWorldEnv.step`` computes the full valid-action
+list on every step (25–190 ms, 3–10× the step itself) and offers no JVM options. This
+session talks to the same jar through py4j directly: steps read score, completion and
+moves only, look/inventory are captured before each action, and the valid-action list is
+computed only when :meth:`ScienceWorldSession.valid_actions` is called.
+"""
+
+from __future__ import annotations
+
+import logging
+import re
+import shutil
+from dataclasses import dataclass, field
+
+from swiftsage.env.records import StepRecord
+from swiftsage.errors import ConfigError, SwiftsageError
+from swiftsage.tasks import TaskSpec
+
+log = logging.getLogger(__name__)
+
+AMBIGUITY_PREFIX = "Ambiguous request"
+_ROOM_PATTERN = re.compile(r"This room is called the (.+?)\.")
+# The simulator's simplification labels (``easy`` is a preset of four of them).
+SIMPLIFICATIONS = (
+    "teleportAction",
+    "noElectricalAction",
+    "openContainers",
+    "openDoors",
+    "selfWateringFlowerPots",
+)
+
+
+class SimulatorError(SwiftsageError, RuntimeError):
+    """The simulator could not be started or rejected a request."""
+
+
+class SimulatorDied(SimulatorError):
+    """The JVM behind a session went away; the session must be restarted."""
+
+
+@dataclass(frozen=True)
+class JvmOptions:
+    """How to launch the simulator's JVM."""
+
+    java_opts: tuple[str, ...] = ("-Xmx1g",)
+    quiet: bool = True
+    jar_path: str | None = None
+
+
+def validate_simplifications(spec: str, task: TaskSpec) -> str:
+    """Check a simplification string for ``task`` and return it normalised.
+
+    ``easy`` is expanded by the simulator only when it is the whole string; combined with
+    other labels it leaves the simulator in an error state, so it is refused here.
+    """
+    labels = [label.strip() for label in spec.split(",") if label.strip()]
+    if "easy" in labels and len(labels) > 1:
+        raise ConfigError(
+            f"simplifications {spec!r}: 'easy' must be used alone (it already means "
+            "teleportAction,openDoors,selfWateringFlowerPots and, outside electrical tasks, "
+            "noElectricalAction); list the individual labels instead"
+        )
+    unknown = [label for label in labels if label != "easy" and label not in SIMPLIFICATIONS]
+    if unknown:
+        raise ConfigError(
+            f"unknown simplification(s) {unknown}; choose from 'easy' or "
+            f"{', '.join(SIMPLIFICATIONS)}"
+        )
+    electrical = "power-component" in task.sw_name or "conductivity" in task.sw_name
+    if electrical and "noElectricalAction" in labels:
+        raise ConfigError(f"task {task.task_id} needs electrical actions: drop noElectricalAction")
+    return ",".join(labels)
+
+
+def room_of(look: str) -> str:
+    """The room named in a ``look around`` text (empty when there is none)."""
+    match = _ROOM_PATTERN.search(look)
+    return match.group(1) if match else ""
+
+
+@dataclass
+class EpisodeState:
+    """What the session tracks about the loaded episode."""
+
+    task: TaskSpec
+    variation: int
+    simplifications: str
+    step_limit: int
+    gold_path: bool
+    score: int = 0
+    done: bool = False
+    history: list[StepRecord] = field(default_factory=list)
+
+
+class ScienceWorldSession:
+    """A single simulator. Not thread-safe: use one session per process or thread."""
+
+    def __init__(self, options: JvmOptions | None = None) -> None:
+        self.options = options or JvmOptions()
+        self._gateway = None
+        self._server = None
+        self.episode: EpisodeState | None = None
+        self._start()
+
+    # -- lifecycle ---------------------------------------------------------------------
+
+    def _start(self) -> None:
+        from py4j.java_gateway import GatewayParameters, JavaGateway, launch_gateway
+        from scienceworld.constants import BASEPATH, JAR_PATH
+
+        if shutil.which("java") is None:
+            raise SimulatorError(
+                "Java was not found on PATH; ScienceWorld needs a JRE (Java 11+). "
+                "Install one, e.g. `apt-get install -y default-jre-headless`."
+            )
+        try:
+            port, proc = launch_gateway(
+                classpath=self.options.jar_path or JAR_PATH,
+                die_on_exit=True,
+                cwd=BASEPATH,
+                javaopts=list(self.options.java_opts),
+                return_proc=True,
+            )
+        except (ValueError, OSError) as err:
+            raise SimulatorError(
+                f"the ScienceWorld JVM failed to start with java options "
+                f"{list(self.options.java_opts)}: {err}"
+            ) from err
+        self._gateway = JavaGateway(
+            gateway_parameters=GatewayParameters(auto_field=True, port=port), java_process=proc
+        )
+        self._server = self._gateway.jvm.scienceworld.runtime.pythonapi.PythonInterface()
+        if self.options.quiet:
+            self._silence_jvm()
+
+    def _silence_jvm(self) -> None:
+        """Send the simulator's debug printing (~75 KB per step) to a null stream."""
+        jvm = self._gateway.jvm
+        null = jvm.java.io.PrintStream(jvm.java.io.OutputStream.nullOutputStream())
+        jvm.java.lang.System.setOut(null)
+        jvm.scala.Console.setOut(null)
+
+    def close(self) -> None:
+        """Shut the JVM down (idempotent)."""
+        gateway, self._gateway, self._server = self._gateway, None, None
+        if gateway is None:
+            return
+        proc = gateway.java_process
+        try:
+            gateway.shutdown()
+        except Exception:  # the JVM may already be gone
+            log.debug("gateway shutdown failed", exc_info=True)
+        if proc is not None and proc.poll() is None:
+            proc.kill()
+            proc.wait(timeout=5)
+
+    def __enter__(self) -> ScienceWorldSession:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    @property
+    def alive(self) -> bool:
+        proc = self._gateway.java_process if self._gateway is not None else None
+        return proc is not None and proc.poll() is None
+
+    def _call(self, method: str, *args: object) -> object:
+        """Call a simulator method, translating a lost JVM into :class:`SimulatorDied`."""
+        from py4j.protocol import Py4JNetworkError
+
+        if self._server is None:
+            raise SimulatorDied("the simulator session is closed")
+        try:
+            return getattr(self._server, method)(*args)
+        except Py4JNetworkError as err:
+            raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
+
+    # -- episodes ----------------------------------------------------------------------
+
+    def load(
+        self,
+        task: TaskSpec,
+        variation: int,
+        *,
+        simplifications: str = "",
+        step_limit: int = 300,
+        gold_path: bool = False,
+    ) -> str:
+        """Load ``variation`` of ``task`` and return the initial ``look around`` text.
+
+        ``reset()`` is never used: after a gold-path load it regenerates the gold path on
+        every call (seconds on long tasks).
+        """
+        simplifications = validate_simplifications(simplifications, task)
+        self._call("load", task.sw_name, int(variation), simplifications, bool(gold_path))
+        look = str(self._call("freeActionLook"))
+        if look.startswith("ERROR"):
+            raise SimulatorError(f"{task.task_id} variation {variation}: {look}")
+        self.episode = EpisodeState(task, int(variation), simplifications, step_limit, gold_path)
+        return look
+
+    def _require_episode(self) -> EpisodeState:
+        if self.episode is None:
+            raise SimulatorError("no episode loaded: call load() first")
+        return self.episode
+
+    def gold_actions(self) -> list[str]:
+        """The oracle's action sequence for the loaded episode (needs ``gold_path=True``)."""
+        if not self._require_episode().gold_path:
+            raise SimulatorError("the gold path was not generated: load with gold_path=True")
+        return [str(action) for action in self._call("getGoldActionSequence")]
+
+    def task_description(self) -> str:
+        """The task's goal text, without the ``Task Description:`` heading."""
+        return str(self._call("getTaskDescription"))
+
+    def look(self) -> str:
+        return str(self._call("freeActionLook"))
+
+    def inventory(self) -> str:
+        return str(self._call("freeActionInventory"))
+
+    def valid_actions(self) -> list[str]:
+        """All valid action strings in the current state (costly: 30–190 ms)."""
+        combos = self._call("getValidActionObjectCombinations")
+        joined = str(self._gateway.jvm.java.lang.String.join("\n", combos))
+        return joined.split("\n") if joined else []
+
+    def split_variations(self, split: str) -> list[int]:
+        """Variation ids of ``split`` (train/dev/test) for the loaded task."""
+        getters = {
+            "train": "getVariationsTrain",
+            "dev": "getVariationsDev",
+            "test": "getVariationsTest",
+        }
+        if split not in getters:
+            raise ConfigError(f"unknown split {split!r}; choose from train, dev, test")
+        self._require_episode()
+        return [int(v) for v in self._call(getters[split])]
+
+    def num_variations(self, task: TaskSpec) -> int:
+        return int(self._call("getTaskMaxVariations", task.sw_name))
+
+    def step(self, action: str, *, resolve_ambiguity: bool = True) -> StepRecord:
+        """Execute ``action`` and return its record.
+
+        With ``resolve_ambiguity`` an "Ambiguous request" prompt is answered with option
+        ``0`` (the simulator's first reading) and recorded on the step.
+        """
+        episode = self._require_episode()
+        look, inventory = self.look(), self.inventory()
+        observation = str(self._call("step", action))
+        ambiguity = choice = None
+        if resolve_ambiguity and observation.startswith(AMBIGUITY_PREFIX):
+            ambiguity, choice = observation, "0"
+            observation = str(self._call("step", choice))
+        score = round(100 * float(self._call("getScore")))
+        moves = int(self._call("getNumMoves"))
+        done = bool(self._call("getCompleted")) or score < 0 or moves > episode.step_limit
+        record = StepRecord(
+            action=action,
+            observation=observation,
+            reward=score - episode.score,
+            score=score,
+            done=done or episode.done,
+            moves=moves,
+            room=room_of(look),
+            look=look,
+            inventory=inventory,
+            ambiguity=ambiguity,
+            ambiguity_choice=choice,
+        )
+        episode.score, episode.done = score, record.done
+        episode.history.append(record)
+        return record
