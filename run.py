@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import logging
 import sys
 from pathlib import Path
 from typing import Any
@@ -16,7 +15,6 @@ from swiftsage.config import register_schemas
 from swiftsage.errors import SwiftsageError
 
 register_schemas()
-log = logging.getLogger("swiftsage")
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
@@ -26,7 +24,7 @@ def main(cfg: DictConfig) -> Any:
     try:
         return recipe(cfg, Path(HydraConfig.get().runtime.output_dir))
     except SwiftsageError as err:
-        log.error("%s", err)
+        print(f"error: {err}", file=sys.stderr)
         sys.exit(1)
 
 

@@ -1,6 +1,6 @@
-from swiftsage.tasks import TASK_IDS, TASKS, UnknownTaskError, get_task, resolve_tasks
-
 import pytest
+
+from swiftsage.tasks import TASK_IDS, TASKS, UnknownTaskError, get_task, resolve_tasks
 
 
 def test_catalog_has_the_30_paper_tasks_in_order():

@@ -6,6 +6,7 @@ defaults:
 num_workers: 2            # JVMs side by side (each ~1 GB with the heap cap below)
 java_opts: ["-Xmx1g"]     # without a cap the heap grows to 2-4.6 GB per JVM
 quiet: true               # drop the simulator's ~75 KB/step of debug printing
+deterministic: true       # same world and gold path on every load of a variation
 max_attempts: 3           # runs of a job when its JVM dies
 start_timeout_s: 120
 simplifications: easy     # the paper's evaluation setting (see README: ScienceWorld layer)

@@ -28,6 +28,7 @@ class EnvConfig:
     num_workers: int = 2
     java_opts: list[str] = field(default_factory=lambda: ["-Xmx1g"])
     quiet: bool = True
+    deterministic: bool = True
     max_attempts: int = 3
     start_timeout_s: float = 120.0
     simplifications: str = "easy"

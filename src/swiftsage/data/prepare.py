@@ -34,7 +34,7 @@ class PreparedData:
     report: CollectReport | None
 
 
-def trajectory_store_dir(artifacts: Path, data: DictConfig) -> Path:
+def trajectory_store_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> Path:
     """Gold replays depend only on the simulator and its settings: share them across datasets."""
     key = {
         "scienceworld": version("scienceworld"),
@@ -44,12 +44,12 @@ def trajectory_store_dir(artifacts: Path, data: DictConfig) -> Path:
     return artifacts / "trajectories" / config_hash(key)
 
 
-def dataset_dir(artifacts: Path, data: DictConfig) -> Path:
+def dataset_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> Path:
     """``artifacts/data/<hash>``, the hash covering everything that shapes the examples."""
     key = OmegaConf.to_container(data, resolve=True, enum_to_str=True)
     key.pop("name")
     key["tasks"] = [t.task_id for t in resolve_tasks(data.tasks)]
-    key["trajectories"] = trajectory_store_dir(artifacts, data).name
+    key["trajectories"] = trajectory_store_dir(artifacts, data, env).name
     return artifacts / "data" / config_hash(key)
 
 
@@ -73,7 +73,7 @@ def prepare_data(
 ) -> PreparedData:
     """Build (or reuse) the dataset described by ``data``; resumable at every stage."""
     _validate(data)
-    out = dataset_dir(artifacts, data)
+    out = dataset_dir(artifacts, data, env)
     if (out / "dataset").exists() and not force:
         log.info("reusing the prepared dataset at %s", out)
         return PreparedData(
@@ -81,9 +81,9 @@ def prepare_data(
         )
 
     tasks = resolve_tasks(data.tasks)
-    options = JvmOptions(tuple(env.java_opts), env.quiet)
+    options = JvmOptions(tuple(env.java_opts), env.quiet, env.deterministic)
     collector = Collector(
-        trajectory_store_dir(artifacts, data),
+        trajectory_store_dir(artifacts, data, env),
         lambda: EnvPool(
             env.num_workers,
             options,

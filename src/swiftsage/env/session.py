@@ -12,16 +12,21 @@ from __future__ import annotations
 import logging
 import re
 import shutil
+import zlib
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
+from typing import Any
 
 from swiftsage.env.records import StepRecord
 from swiftsage.errors import ConfigError, SwiftsageError
 from swiftsage.tasks import TaskSpec
 
 log = logging.getLogger(__name__)
+logging.getLogger("py4j").setLevel(logging.CRITICAL)  # lost JVMs are reported as SimulatorDied
 
 AMBIGUITY_PREFIX = "Ambiguous request"
-_ROOM_PATTERN = re.compile(r"This room is called the (.+?)\.")
+_ROOM_PATTERN = re.compile(r"This (?:room|outside location) is called the (.+?)\.")
 # The simulator's simplification labels (``easy`` is a preset of four of them).
 SIMPLIFICATIONS = (
     "teleportAction",
@@ -40,13 +45,34 @@ class SimulatorDied(SimulatorError):
     """The JVM behind a session went away; the session must be restarted."""
 
 
+# Constant identity hash codes make the simulator's hash-ordered collections iterate in
+# insertion order, so (with the random generator reseeded at every load) an episode no
+# longer depends on what the JVM did before it.
+DETERMINISTIC_JAVA_OPTS = ("-XX:+UnlockExperimentalVMOptions", "-XX:hashCode=2")
+
+
 @dataclass(frozen=True)
 class JvmOptions:
-    """How to launch the simulator's JVM."""
+    """How to launch the simulator's JVM.
+
+    With ``deterministic`` (the default) every load of a (task, variation) gives the same
+    world and the same gold path, whatever ran in that JVM before; stock ScienceWorld
+    1.2.3 draws them from JVM-global state, so they change from one load to the next.
+    """
 
     java_opts: tuple[str, ...] = ("-Xmx1g",)
     quiet: bool = True
+    deterministic: bool = True
     jar_path: str | None = None
+
+    def launch_opts(self) -> list[str]:
+        extra = DETERMINISTIC_JAVA_OPTS if self.deterministic else ()
+        return [*self.java_opts, *extra]
+
+
+def episode_seed(task: TaskSpec, variation: int) -> int:
+    """The random seed a deterministic session uses for ``variation`` of ``task``."""
+    return zlib.crc32(f"{task.task_id}:{variation}".encode())
 
 
 def validate_simplifications(spec: str, task: TaskSpec) -> str:
@@ -120,13 +146,13 @@ class ScienceWorldSession:
                 classpath=self.options.jar_path or JAR_PATH,
                 die_on_exit=True,
                 cwd=BASEPATH,
-                javaopts=list(self.options.java_opts),
+                javaopts=self.options.launch_opts(),
                 return_proc=True,
             )
         except (ValueError, OSError) as err:
             raise SimulatorError(
                 f"the ScienceWorld JVM failed to start with java options "
-                f"{list(self.options.java_opts)}: {err}"
+                f"{self.options.launch_opts()}: {err}"
             ) from err
         self._gateway = JavaGateway(
             gateway_parameters=GatewayParameters(auto_field=True, port=port), java_process=proc
@@ -134,6 +160,11 @@ class ScienceWorldSession:
         self._server = self._gateway.jvm.scienceworld.runtime.pythonapi.PythonInterface()
         if self.options.quiet:
             self._silence_jvm()
+        self._random = None
+        if self.options.deterministic:
+            jvm = self._gateway.jvm
+            self._random = jvm.java.lang.Class.forName("scala.util.Random$").getField("MODULE$")
+            self._random = self._random.get(None)
 
     def _silence_jvm(self) -> None:
         """Send the simulator's debug printing (~75 KB per step) to a null stream."""
@@ -167,16 +198,22 @@ class ScienceWorldSession:
         proc = self._gateway.java_process if self._gateway is not None else None
         return proc is not None and proc.poll() is None
 
-    def _call(self, method: str, *args: object) -> object:
-        """Call a simulator method, translating a lost JVM into :class:`SimulatorDied`."""
+    @contextmanager
+    def _jvm(self) -> Iterator[Any]:
+        """The JVM view; a lost JVM surfaces as :class:`SimulatorDied`."""
         from py4j.protocol import Py4JNetworkError
 
-        if self._server is None:
+        if self._gateway is None:
             raise SimulatorDied("the simulator session is closed")
         try:
-            return getattr(self._server, method)(*args)
+            yield self._gateway.jvm
         except Py4JNetworkError as err:
             raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
+
+    def _call(self, method: str, *args: object) -> Any:
+        """Call a method of the simulator's Python interface."""
+        with self._jvm():
+            return getattr(self._server, method)(*args)
 
     # -- episodes ----------------------------------------------------------------------
 
@@ -191,10 +228,14 @@ class ScienceWorldSession:
     ) -> str:
         """Load ``variation`` of ``task`` and return the initial ``look around`` text.
 
-        ``reset()`` is never used: after a gold-path load it regenerates the gold path on
-        every call (seconds on long tasks).
+        A deterministic session first reseeds the simulator's random generator from
+        (task, variation). ``reset()`` is never used: after a gold-path load it regenerates
+        the gold path on every call (seconds on long tasks).
         """
         simplifications = validate_simplifications(simplifications, task)
+        if self._random is not None:
+            with self._jvm():
+                self._random.setSeed(episode_seed(task, variation))
         self._call("load", task.sw_name, int(variation), simplifications, bool(gold_path))
         look = str(self._call("freeActionLook"))
         if look.startswith("ERROR"):
@@ -226,7 +267,8 @@ class ScienceWorldSession:
     def valid_actions(self) -> list[str]:
         """All valid action strings in the current state (costly: 30–190 ms)."""
         combos = self._call("getValidActionObjectCombinations")
-        joined = str(self._gateway.jvm.java.lang.String.join("\n", combos))
+        with self._jvm() as jvm:
+            joined = str(jvm.java.lang.String.join("\n", combos))
         return joined.split("\n") if joined else []
 
     def split_variations(self, split: str) -> list[int]:
