@@ -39,6 +39,24 @@ def test_unknown_action_and_step_limit(session):
     assert session.step("open door to kitchen").done  # moves > step_limit
 
 
+def test_easy_preset_expands_as_documented(session):
+    session.load(get_task("1-1"), 0, simplifications="easy")
+    assert set(session.simplifications_in_use()) == {
+        "teleportAction",
+        "noElectricalAction",
+        "openDoors",
+        "selfWateringFlowerPots",
+    }
+    session.load(get_task("3-1"), 0, simplifications="easy")  # electrical: keeps connect actions
+    assert set(session.simplifications_in_use()) == {
+        "teleportAction",
+        "openDoors",
+        "selfWateringFlowerPots",
+    }
+    session.load(get_task("1-1"), 0)
+    assert session.simplifications_in_use() == []
+
+
 def test_valid_actions_only_when_asked(session):
     session.load(get_task("1-1"), 0, simplifications="easy")
     actions = session.valid_actions()

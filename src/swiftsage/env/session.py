@@ -254,6 +254,11 @@ class ScienceWorldSession:
             raise SimulatorError("the gold path was not generated: load with gold_path=True")
         return [str(action) for action in self._call("getGoldActionSequence")]
 
+    def simplifications_in_use(self) -> list[str]:
+        """The simplification labels the simulator applied to the loaded episode."""
+        used = str(self._call("getSimplificationsUsed"))
+        return [label.strip() for label in used.split(",") if label.strip()]
+
     def task_description(self) -> str:
         """The task's goal text, without the ``Task Description:`` heading."""
         return str(self._call("getTaskDescription"))
