@@ -12,6 +12,7 @@ from pathlib import Path
 
 from tqdm.auto import tqdm
 
+from swiftsage import jsonl
 from swiftsage.data.selection import SPLITS, select_variations
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
 from swiftsage.env import EnvPool, ScienceWorldSession
@@ -218,7 +219,7 @@ class Collector:
                         **asdict(timing),
                         "attempts": trajectory.attempts,
                     }
-                    self._write(lambda e=entry: _append_line(log_path, e))
+                    self._write(lambda e=entry: jsonl.append_line(log_path, e))
                     report.collected += 1
                     steps += timing.steps
                 else:
@@ -228,7 +229,7 @@ class Collector:
                         "attempts": result.attempts,
                     }
                     report.errors.append(error)
-                    self._write(lambda e=error: _append_line(self.root / "errors.jsonl", e))
+                    self._write(lambda e=error: jsonl.append_line(self.root / "errors.jsonl", e))
                 bar.update(1)
                 bar.set_postfix(
                     steps_per_s=f"{steps / (time.perf_counter() - begun):.0f}",
@@ -249,9 +250,3 @@ class Collector:
                     "is kept: free some space and rerun the same command to resume",
                 ) from err
             raise
-
-
-def _append_line(path: Path, record: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with path.open("a", encoding="utf-8") as handle:
-        handle.write(json.dumps(record) + "\n")

@@ -9,6 +9,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any, Literal
 
+from swiftsage import jsonl
 from swiftsage.env.records import StepRecord
 
 Status = Literal["success", "incomplete"]
@@ -67,41 +68,21 @@ class TrajectoryStore:
 
     def repair(self) -> int:
         """Truncate every shard after its last complete line; return the bytes dropped."""
-        dropped = 0
-        for path in self.shards():
-            data = path.read_bytes()
-            end = data.rfind(b"\n") + 1
-            if end < len(data):
-                dropped += len(data) - end
-                with path.open("r+b") as handle:
-                    handle.truncate(end)
-        return dropped
+        return sum(jsonl.repair(path) for path in self.shards())
 
     def __iter__(self) -> Iterator[Trajectory]:
         for path in self.shards():
-            with path.open(encoding="utf-8") as handle:
-                for line in handle:
-                    if line.endswith("\n"):
-                        yield Trajectory.from_dict(json.loads(line))
+            yield from map(Trajectory.from_dict, jsonl.read_lines(path))
 
     def keys(self) -> set[tuple[str, str, int]]:
-        keys = set()
-        for path in self.shards():
-            with path.open(encoding="utf-8") as handle:
-                for line in handle:
-                    if line.endswith("\n"):
-                        record = json.loads(line)
-                        keys.add((record["split"], record["task_id"], record["variation"]))
-        return keys
+        return {
+            (record["split"], record["task_id"], record["variation"])
+            for path in self.shards()
+            for record in jsonl.read_lines(path)
+        }
 
     def append(self, trajectory: Trajectory) -> None:
-        path = self.shard(trajectory.split, trajectory.task_id)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        line = json.dumps(trajectory.to_dict(), ensure_ascii=False) + "\n"
-        with path.open("a", encoding="utf-8") as handle:
-            handle.write(line)
-            handle.flush()
-            os.fsync(handle.fileno())
+        jsonl.append_line(self.shard(trajectory.split, trajectory.task_id), trajectory.to_dict())
 
     def canonicalise(self) -> None:
         for path in self.shards():

@@ -187,26 +187,68 @@ class EnvPool:
     def _run(
         self, fn: JobFn[P, R], queue: deque[tuple[Hashable, P, int]]
     ) -> Iterator[JobResult[R]]:
-        while queue or any(w.job is not None for w in self._workers):
-            for worker in self._workers:
-                if worker.job is None and queue:
+        while queue or self.busy():
+            for index in self.idle():
+                if queue:
                     key, payload, attempts = queue.popleft()
-                    worker.job = (key, payload, attempts + 1)
-                    worker.conn.send((fn, payload))
-            busy = {w.conn: w for w in self._workers if w.job is not None}
-            for conn in wait(list(busy)):
-                worker = busy[conn]
-                key, payload, attempts = worker.job
-                worker.job = None
-                try:
-                    status, detail = conn.recv()
-                except (EOFError, OSError):
-                    status, detail = "died", "the worker process exited"
-                    worker = self._replace(worker)
-                if status == "ok":
-                    yield JobResult(key, detail, None, attempts)
-                elif status == "died" and attempts < self.max_attempts:
-                    log.warning("retrying %s after a simulator crash: %s", key, detail)
-                    queue.appendleft((key, payload, attempts))
+                    self.submit(index, key, fn, payload, attempts=attempts + 1)
+            for _, result, payload in self._receive():
+                if (
+                    result.error
+                    and result.error.startswith("died")
+                    and (result.attempts < self.max_attempts)
+                ):
+                    log.warning("retrying %s after a simulator crash: %s", result.key, result.error)
+                    queue.appendleft((result.key, payload, result.attempts))
                 else:
-                    yield JobResult(key, None, f"{status}: {detail}", attempts)
+                    yield result
+
+    # -- pinned calls: the building blocks for stepping episodes that live in workers ----
+
+    def idle(self) -> list[int]:
+        """Indices of the workers with no call in flight."""
+        return [i for i, w in enumerate(self._workers) if w.job is None]
+
+    def busy(self) -> list[int]:
+        return [i for i, w in enumerate(self._workers) if w.job is not None]
+
+    def submit(
+        self, index: int, key: Hashable, fn: JobFn[P, R], payload: P, *, attempts: int = 1
+    ) -> None:
+        """Start ``fn(session, payload)`` on worker ``index`` (which must be idle)."""
+        worker = self._workers[index]
+        if worker.job is not None:
+            raise RuntimeError(f"worker {index} is busy")
+        worker.job = (key, payload, attempts)
+        worker.conn.send((fn, payload))
+
+    def gather(self) -> list[tuple[int, JobResult]]:
+        """Wait until at least one call finishes; return every finished one, by worker.
+
+        Nothing is retried here: a call whose JVM or worker died comes back as an error
+        (the episode it belonged to is gone) and the worker is ready for the next call.
+        """
+        return [(index, result) for index, result, _ in self._receive()]
+
+    def _receive(self) -> list[tuple[int, JobResult, Any]]:
+        busy = {w.conn: i for i, w in enumerate(self._workers) if w.job is not None}
+        if not busy:
+            return []
+        finished = []
+        for conn in wait(list(busy)):
+            index = busy[conn]
+            worker = self._workers[index]
+            key, payload, attempts = worker.job
+            worker.job = None
+            try:
+                status, detail = conn.recv()
+            except (EOFError, OSError):
+                status, detail = "died", "the worker process exited"
+                self._replace(worker)
+            if status == "ok":
+                finished.append((index, JobResult(key, detail, None, attempts), payload))
+            else:
+                finished.append(
+                    (index, JobResult(key, None, f"{status}: {detail}", attempts), payload)
+                )
+        return finished
