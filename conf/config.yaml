@@ -5,6 +5,14 @@ defaults:
   - recipe: prepare
   - env: scienceworld
   - data: paper
+  - model: flan_t5_large   # Swift's network (model=t5_tiny trains offline on a CPU)
+  - trainer: gpu           # trainer=cpu on machines without a GPU
+  - logger: wandb          # offline unless logger.mode=online
+  - llm: gpt4              # Sage's LLM (llm=smollm2_local runs offline, no key)
+  - prompt: sage_paper     # Sage's prompt templates (versioned)
+  - agent: oracle          # who plays: oracle, random, …
+  - eval: test10           # which episodes: the paper's 270 test episodes
+  - switch: paper          # when SwiftSage hands over from Swift to Sage
 
 paths:
   # artifacts are named by a hash of the config that made them and reused across runs

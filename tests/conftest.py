@@ -10,6 +10,7 @@ import pytest
 from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
+from llm_server import ScriptedLLMServer
 from swiftsage.config import register_schemas
 from swiftsage.env import ScienceWorldSession
 
@@ -19,6 +20,14 @@ CONF = ROOT / "conf"
 os.environ.setdefault("WANDB_MODE", "offline")
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 register_schemas()
+
+# the t5_tiny Swift the session's tests share: 16 optimizer steps of 8 examples, sources
+# cut to 128 tokens, the dev loss measured every 4 steps
+TINY_SWIFT = (
+    "data=tiny", "model=t5_tiny", "trainer=cpu", "model.max_source_length=128",
+    "model.train.effective_batch_size=8", "trainer.max_steps=16",
+    "model.train.val_every_n_steps=4", "progress=false",
+)  # fmt: skip
 
 
 @pytest.fixture(scope="session")
@@ -32,8 +41,42 @@ def compose_cfg() -> Callable[..., DictConfig]:
     return _compose
 
 
+@pytest.fixture
+def llm_server() -> Iterator[ScriptedLLMServer]:
+    """A scripted OpenAI-compatible server on 127.0.0.1 (see ``tests/llm_server.py``)."""
+    with ScriptedLLMServer() as server:
+        yield server
+
+
 @pytest.fixture(scope="session")
 def session() -> Iterator[ScienceWorldSession]:
     """One real simulator shared by the tests that only load and step."""
     with ScienceWorldSession() as sw:
         yield sw
+
+
+@pytest.fixture(scope="session")
+def prepared_tiny(compose_cfg, tmp_path_factory) -> Path:
+    """An artifacts folder holding the prepared data=tiny dataset (real simulator, ~30 s)."""
+    from swiftsage.data.prepare import prepare_data
+
+    artifacts = tmp_path_factory.mktemp("tiny-artifacts")
+    cfg = compose_cfg("data=tiny", f"paths.artifacts={artifacts}", "progress=false")
+    prepare_data(cfg.data, cfg.env, artifacts, progress=False)
+    return artifacts
+
+
+@pytest.fixture(scope="session")
+def trained_tiny_swift(compose_cfg, prepared_tiny, tmp_path_factory):
+    """``(cfg, output_dir, TrainResult)`` of the ``TINY_SWIFT`` run on ``prepared_tiny``."""
+    from recipes.train import train
+
+    out = tmp_path_factory.mktemp("tiny-swift")
+    cfg = compose_cfg("recipe=train", *TINY_SWIFT, "logger=csv", f"paths.artifacts={prepared_tiny}")
+    return cfg, out, train(cfg, out)
+
+
+@pytest.fixture(scope="session")
+def tiny_stack(prepared_tiny, trained_tiny_swift) -> list[str]:
+    """Overrides that select ``prepared_tiny`` and the Swift of ``trained_tiny_swift``."""
+    return [*TINY_SWIFT, f"paths.artifacts={prepared_tiny}"]

@@ -11,6 +11,8 @@ from enum import StrEnum
 
 from hydra.core.config_store import ConfigStore
 
+from swiftsage.llm.config import LLMConfig
+from swiftsage.sage.config import PromptConfig
 from swiftsage.tasks import TASK_IDS
 
 
@@ -72,8 +74,51 @@ class DataConfig:
     downsample: DownsampleConfig = field(default_factory=DownsampleConfig)
 
 
+@dataclass
+class EvalConfig:
+    """Which test variations to play and how (the paper: test split, first 10 per task)."""
+
+    name: str = "test10"
+    split: str = "test"
+    variations_per_task: int | None = 10
+    tasks: list[str] = field(default_factory=lambda: list(TASK_IDS))
+    step_limit: int = 300
+    simplifications: str = "easy"
+    go_to_as_teleport: bool = True
+    batch_swift: bool = True
+    swift_candidates: int = 5
+    plot: bool = True
+
+
+@dataclass
+class SwitchConfig:
+    """When SwiftSage hands control from Swift to Sage (paper §3.4, appendix B.3)."""
+
+    name: str = "paper"
+    stuck_window: int = 5  # the last N rewards sum to 0: stuck
+    max_buffer_failures: int = 2  # consecutive invalid/exception actions stop a buffer
+    critical_prefixes: list[str] = field(default_factory=lambda: ["focus on"])
+    exception_phrases: list[str] = field(
+        default_factory=lambda: [
+            "No known action matches that input.",
+            "can't",
+            "cannot",
+            "doesn't",
+            "does not",
+            "not",
+            "Unknown action",
+            "not possible",
+            "no such",
+        ]
+    )
+
+
 def register_schemas() -> None:
     """Make each schema available to its group's YAML options as ``schema``."""
     store = ConfigStore.instance()
     store.store(group="env", name="schema", node=EnvConfig)
     store.store(group="data", name="schema", node=DataConfig)
+    store.store(group="eval", name="schema", node=EvalConfig)
+    store.store(group="switch", name="schema", node=SwitchConfig)
+    store.store(group="llm", name="schema", node=LLMConfig)
+    store.store(group="prompt", name="schema", node=PromptConfig)

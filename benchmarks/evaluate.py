@@ -1,0 +1,93 @@
+"""Evaluation speed of ``swift_only``: 1 vs 2 workers, Swift batching on vs off.
+
+    python benchmarks/evaluate.py [--episodes-per-task 4] [--steps 30]
+
+Uses the tiny offline setup (data=tiny, model=t5_tiny; prepared and trained first if
+missing, under artifacts/) and prints episodes/min, agent steps/s, the ratios, and where
+the time goes (simulator steps, valid-action lists, Swift, the agent itself).
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import torch
+from hydra import compose, initialize_config_dir
+
+from swiftsage.agents.factory import agent_factory
+from swiftsage.config import register_schemas
+from swiftsage.data.prepare import prepare_data
+from swiftsage.env import EnvPool
+from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.runner import Evaluator, RunSummary
+from swiftsage.evaluate.session import select_episodes, settings_from
+from swiftsage.swift.training import train_swift
+
+CONF = Path(__file__).resolve().parents[1] / "conf"
+
+
+def run(cfg, make_agent, policy, episodes, workers: int, batch: bool) -> RunSummary:
+    settings = replace(settings_from(cfg), batch_swift=batch)
+    with tempfile.TemporaryDirectory() as tmp, EnvPool(workers) as pool:
+        warm = Evaluator(pool, make_agent, agent_name="warm", config_hash="w",
+                         episode_log=EpisodeLog(Path(tmp) / "warm.jsonl"), settings=settings,
+                         policy=policy, progress=False)  # fmt: skip
+        warm.run(episodes[:workers])
+        evaluator = Evaluator(pool, make_agent, agent_name="swift_only", config_hash="b",
+                              episode_log=EpisodeLog(Path(tmp) / "episodes.jsonl"),
+                              settings=settings, policy=policy, progress=False)  # fmt: skip
+        return evaluator.run(episodes)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--episodes-per-task", type=int, default=4)
+    parser.add_argument("--steps", type=int, default=30)
+    args = parser.parse_args()
+    torch.set_num_threads(1)  # the JVMs need the other core
+    register_schemas()
+    overrides = [
+        "agent=swift_only", "data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none",
+        "eval=smoke", "eval.tasks=[4-2,7-1,6-2]", f"eval.step_limit={args.steps}",
+        f"eval.variations_per_task={args.episodes_per_task}", "trainer.max_steps=100",
+        "progress=false",
+    ]  # fmt: skip
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        cfg = compose("config", overrides=overrides)
+    prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
+    train_swift(cfg, Path(tempfile.mkdtemp()))
+    make_agent, policy = agent_factory(cfg)
+    with EnvPool(1) as pool:
+        episodes = select_episodes(pool, cfg)
+    print(f"{len(episodes)} swift_only episodes of up to {args.steps} steps (t5_tiny, CPU)\n")
+
+    results = {}
+    for workers, batch in ((1, True), (2, True), (2, False), (4, True), (4, False)):
+        start = time.perf_counter()
+        summary = run(cfg, make_agent, policy, episodes, workers, batch)
+        seconds = time.perf_counter() - start
+        results[(workers, batch)] = summary
+        t = summary.timings
+        print(
+            f"{workers} worker(s), batching {'on ' if batch else 'off'}: "
+            f"{60 * summary.finished / summary.seconds:6.1f} episodes/min  "
+            f"{summary.steps / summary.seconds:6.1f} steps/s  ({seconds:.0f} s with start-up)"
+        )
+        print(
+            f"    time: simulator {t['simulator']:.1f} s (valid-action lists "
+            f"{t['valid_actions']:.1f} s), Swift {t['swift']:.1f} s, agent {t['agent']:.2f} s"
+        )
+    speed = {key: s.steps / s.seconds for key, s in results.items()}
+    print(f"\n2 vs 1 workers (batching on): {speed[(2, True)] / speed[(1, True)]:.2f}x steps/s")
+    for workers in (2, 4):
+        ratio = speed[(workers, True)] / speed[(workers, False)]
+        print(f"batching on vs off ({workers} workers): {ratio:.2f}x steps/s")
+    print("(the simulator runs in the workers in parallel, so its time can exceed the wall time)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,8 @@
+# The simulator's gold path: the upper bound, and a check of the harness (scores 100).
+name: oracle
+paper_row: null
+uses_swift: false
+uses_llm: false
+build:
+  _target_: swiftsage.agents.oracle.OracleAgent
+  _partial_: true

@@ -1,0 +1,8 @@
+# Uniform over the valid actions: the floor.
+name: random
+paper_row: null
+uses_swift: false
+uses_llm: false
+build:
+  _target_: swiftsage.agents.random_agent.RandomAgent
+  _partial_: true

@@ -1,0 +1,9 @@
+# A quick look: two short tasks, two test variations each, 30 steps.
+defaults:
+  - test10
+  - _self_
+
+name: smoke
+tasks: ["4-2", "7-1"]
+variations_per_task: 2
+step_limit: 30

@@ -1,0 +1,8 @@
+# GPT-3.5-turbo, the paper's "ChatGPT" runs (appendix, Table 6). Key: OPENAI_API_KEY.
+defaults:
+  - schema
+  - _self_
+
+name: gpt35
+model: gpt-3.5-turbo
+api_key_env: OPENAI_API_KEY

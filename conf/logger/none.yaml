@@ -1,0 +1,1 @@
+# No logger: metrics only on the console.

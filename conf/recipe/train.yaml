@@ -1,0 +1,5 @@
+# Fine-tune Swift (model=…) on the prepared dataset (data=…) and export the best checkpoint
+# to <artifacts>/swift/<hash>; skipped when it exists (force=true retrains).
+_target_: recipes.train.train
+_partial_: true
+resume: false   # true: continue an interrupted run from its last checkpoint

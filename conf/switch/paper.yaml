@@ -1,0 +1,19 @@
+# When SwiftSage switches from Swift to Sage (paper §3.4 and appendix B.3).
+defaults:
+  - schema
+  - _self_
+
+name: paper
+stuck_window: 5            # the last 5 rewards sum to 0
+max_buffer_failures: 2     # 2 consecutive invalid/exception actions end a Sage buffer
+critical_prefixes: ["focus on"]   # Swift may not take these before Sage has run
+exception_phrases:         # an observation containing any of these is an exception
+  - "No known action matches that input."
+  - "can't"
+  - "cannot"
+  - "doesn't"
+  - "does not"
+  - "not"
+  - "Unknown action"
+  - "not possible"
+  - "no such"

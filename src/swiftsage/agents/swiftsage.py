@@ -1,0 +1,133 @@
+"""SwiftSage: Swift acts; Sage plans and grounds an action buffer when Swift needs help.
+
+Switch rules (paper §3.4 and appendix B.3; thresholds and phrases in ``switch/``):
+Swift hands over to Sage when the last ``stuck_window`` rewards sum to 0 (stuck), when
+none of its candidates is valid now (invalid), when its choice is a critical action such
+as ``focus on`` and Sage has not run yet (critical), or when the observation of Swift's
+own last action signals an exception. Sage's buffer is then executed action by action;
+it is dropped after ``max_buffer_failures`` consecutive invalid or exception-raising
+actions, and control returns to Swift when it is empty.
+"""
+
+from __future__ import annotations
+
+import re
+from collections import deque
+from collections.abc import Sequence
+from typing import Any
+
+from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate, is_valid
+from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.sage.memory import SageState
+
+
+def exception_pattern(phrases: Sequence[str]) -> re.Pattern[str]:
+    """Matches any phrase as whole words, case-insensitively."""
+    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
+    return re.compile(rf"(?<!\w)(?:{alternatives})(?!\w)", re.IGNORECASE)
+
+
+class SwiftSageAgent:
+    needs_valid_actions = True
+    needs_gold_path = False
+
+    def __init__(self, contexts: ContextFn, sage: Any, switch: Any) -> None:
+        self.history = SwiftHistory(contexts)
+        self.sage = sage
+        self.switch = switch
+        self._exception = exception_pattern(switch.exception_phrases)
+        self._critical = tuple(switch.critical_prefixes)
+        self.task_id = ""
+        self.buffer: deque[str] = deque()
+        self.failures = 0
+        self.sage_has_run = False
+        self._last_from_buffer = False
+
+    def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
+        self.history.start(episode, view)
+        self.task_id = episode.task.task_id
+        self.buffer.clear()
+        self.failures = 0
+        self.sage_has_run = False
+        self._last_from_buffer = False
+
+    # -- switch conditions -------------------------------------------------------------
+
+    def signals_exception(self, observation: str) -> bool:
+        return bool(self._exception.search(observation))
+
+    def stuck(self) -> bool:
+        window = self.switch.stuck_window
+        steps = self.history.executed[1:]
+        return len(steps) >= window and sum(s.reward for s in steps[-window:]) == 0
+
+    def observe(self, view: EnvView) -> str | None:
+        self.history.observe(view)
+        if self._last_from_buffer and view.step is not None:
+            failed = self.signals_exception(view.step.observation)
+            self.failures = self.failures + 1 if failed else 0
+        self._prune(view)
+        return None if self.buffer else self.history.context(view)
+
+    def _prune(self, view: EnvView) -> int:
+        """Skip invalid buffered actions (each a failure); drop the buffer at the limit."""
+        skipped = 0
+        limit = self.switch.max_buffer_failures
+        while self.buffer and self.failures < limit and not is_valid(self.buffer[0], view):
+            self.buffer.popleft()
+            skipped += 1
+            self.failures += 1
+        if self.failures >= limit:
+            self.buffer.clear()
+        if not self.buffer:
+            self.failures = 0
+        return skipped
+
+    # -- deciding --------------------------------------------------------------------------
+
+    def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
+        if self.buffer:
+            return self._pop(view)
+        candidates = list(candidates or ())
+        choice = best_candidate(candidates, view, self.history.last_action)
+        reason = self._reason_to_switch(view, choice)
+        self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
+        if reason is None:
+            return Decision(choice, "swift")
+        calls, info = self._call_sage(view, reason)
+        info["skipped"] = self._prune(view)
+        if self.buffer:
+            return Decision(self._pop(view).action, "sage", calls, info)
+        # Sage gave nothing usable now: Swift's valid choice, or a free look around
+        return Decision(choice or "look around", "swift", calls, info)
+
+    def _reason_to_switch(self, view: EnvView, choice: str | None) -> str | None:
+        last = view.step
+        if choice is None:
+            return "invalid"
+        if choice.startswith(self._critical) and not self.sage_has_run:
+            return "critical"
+        swift_acted = last is not None and not self._last_from_buffer
+        if swift_acted and self.signals_exception(last.observation):
+            return "exception"
+        if self.stuck():
+            return "stuck"
+        return None
+
+    def _call_sage(self, view: EnvView, reason: str) -> tuple[tuple[dict, ...], dict]:
+        state = SageState(self.task_id, self.history.task, tuple(self.history.executed[1:]),
+                          view.look, view.inventory)  # fmt: skip
+        plan = self.sage.plan(state)
+        grounding = self.sage.ground(state, plan)
+        self.sage_has_run = True
+        self.buffer = deque(grounding.actions)
+        self.failures = 0
+        calls = (plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage))
+        info = {"sage_call": True, "reason": reason, "buffer": len(grounding.actions),
+                "dropped": len(grounding.dropped)}  # fmt: skip
+        return calls, info
+
+    def _pop(self, view: EnvView) -> Decision:
+        self._last_from_buffer = True
+        return Decision(ground_go_to(self.buffer.popleft(), view), "sage")

@@ -1,0 +1,1 @@
+"""Evaluation: agents × test variations, parallel and resumable, with results and plots."""

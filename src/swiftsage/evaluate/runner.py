@@ -1,0 +1,297 @@
+"""The evaluation loop: episodes in parallel over the worker pool, Swift batched across them."""
+
+from __future__ import annotations
+
+import logging
+import statistics
+import time
+import traceback
+from collections import deque
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from tqdm.auto import tqdm
+
+from swiftsage.agents.base import Agent, Decision, EpisodeInfo
+from swiftsage.env import EnvPool
+from swiftsage.env.session import episode_seed
+from swiftsage.evaluate.episode import (
+    EnvView,
+    EpisodeSpec,
+    StepRequest,
+    ground_go_to,
+    start_episode,
+    take_step,
+)
+from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
+from swiftsage.llm.errors import BudgetExceeded
+from swiftsage.tasks import get_task
+
+log = logging.getLogger(__name__)
+
+
+class Proposer(Protocol):
+    def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]: ...
+
+
+@dataclass(frozen=True)
+class EvalSettings:
+    """How episodes are run (the paper: ``easy``, 300 steps for every agent)."""
+
+    simplifications: str = "easy"
+    step_limit: int = 300
+    resolve_ambiguity: bool = True
+    go_to_as_teleport: bool = True
+    batch_swift: bool = True
+    swift_candidates: int = 5
+
+
+@dataclass
+class RunSummary:
+    planned: int = 0
+    skipped: int = 0
+    finished: int = 0
+    errors: int = 0
+    stopped: str | None = None  # why the run stopped early (a budget), if it did
+    seconds: float = 0.0
+    steps: int = 0
+    # where the time went (seconds): simulator steps and loads (valid-action lists
+    # included), valid-action lists alone, Swift's batched proposals, agents' own work
+    # (Sage's LLM calls included)
+    timings: dict[str, float] = field(
+        default_factory=lambda: {"simulator": 0.0, "valid_actions": 0.0, "swift": 0.0,
+                                 "agent": 0.0}
+    )  # fmt: skip
+
+
+@dataclass
+class _Episode:
+    task_id: str
+    variation: int
+    agent: Agent
+    view: EnvView | None = None
+    decision: Decision | None = None
+    executed: str = ""
+    steps: list[StepLog] = field(default_factory=list)
+    started: float = field(default_factory=time.perf_counter)
+
+
+class Evaluator:
+    """Runs ``(task_id, variation)`` episodes of one agent and appends them to the log."""
+
+    def __init__(
+        self,
+        pool: EnvPool,
+        make_agent: Callable[[], Agent],
+        *,
+        agent_name: str,
+        config_hash: str,
+        episode_log: EpisodeLog,
+        settings: EvalSettings,
+        policy: Proposer | None = None,
+        on_episode: Callable[[EpisodeRecord], None] | None = None,
+        progress: bool = True,
+    ) -> None:
+        self.pool = pool
+        self.make_agent = make_agent
+        self.agent_name = agent_name
+        self.config_hash = config_hash
+        self.log = episode_log
+        self.settings = settings
+        self.policy = policy
+        self.on_episode = on_episode
+        self.progress = progress
+        probe = make_agent()
+        self._want_valid = probe.needs_valid_actions
+        self._want_gold = probe.needs_gold_path
+
+    def run(self, episodes: Sequence[tuple[str, int]]) -> RunSummary:
+        summary = RunSummary(planned=len(episodes))
+        start = time.perf_counter()
+        done = self.log.finished()
+        todo = deque(e for e in episodes if (*e, self.agent_name, self.config_hash) not in done)
+        summary.skipped = summary.planned - len(todo)
+        scores = [done[k].score for k in done if k[2:] == (self.agent_name, self.config_hash)]
+        bar = tqdm(
+            total=summary.planned,
+            initial=summary.skipped,
+            desc=f"evaluate {self.agent_name}",
+            unit="ep",
+            disable=not self.progress,
+            dynamic_ncols=True,
+        )
+        running: dict[int, _Episode] = {}
+        try:
+            while todo or running:
+                if summary.stopped is None:
+                    self._start(todo, running)
+                if not running:
+                    break
+                ready = self._advance(running, summary, bar, scores)
+                if ready and summary.stopped is None:
+                    self._decide(ready, running, summary, bar, scores)
+                elif summary.stopped is not None:
+                    for index, _ in ready:  # in-flight episodes have finished their step
+                        del running[index]
+        finally:
+            bar.close()
+        summary.seconds = time.perf_counter() - start
+        return summary
+
+    # -- the loop's three phases -----------------------------------------------------------
+
+    def _start(self, todo: deque, running: dict[int, _Episode]) -> None:
+        for index in self.pool.idle():
+            if index in running or not todo:
+                continue
+            task_id, variation = todo.popleft()
+            running[index] = _Episode(task_id, variation, self.make_agent())
+            spec = EpisodeSpec(
+                task_id,
+                variation,
+                self.settings.simplifications,
+                self.settings.step_limit,
+                gold_path=self._want_gold,
+                want_valid=self._want_valid,
+            )
+            self.pool.submit(index, (task_id, variation), start_episode, spec)
+
+    def _advance(self, running, summary, bar, scores) -> list[tuple[int, _Episode]]:
+        """Collect step results (all in flight when batching, so Swift sees them together)."""
+        finished = self.pool.gather()
+        while self.settings.batch_swift and self.pool.busy():
+            finished += self.pool.gather()
+        ready = []
+        for index, result in finished:
+            episode = running[index]
+            if not result.ok:
+                self._finish(episode, summary, bar, scores, error=result.error)
+                del running[index]
+                continue
+            view = result.value
+            summary.timings["simulator"] += view.simulator_s
+            summary.timings["valid_actions"] += view.valid_s
+            if episode.view is None:
+                task = get_task(episode.task_id)
+                info = EpisodeInfo(
+                    task,
+                    episode.variation,
+                    view.task_description,
+                    episode_seed(task, episode.variation),
+                )
+                try:
+                    episode.agent.reset(info, view)
+                except Exception:
+                    self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
+                    del running[index]
+                    continue
+            else:
+                episode.steps.append(_step_log(episode, view))
+                summary.steps += 1
+            episode.view = view
+            if view.done or len(episode.steps) >= self.settings.step_limit:
+                self._finish(episode, summary, bar, scores)
+                del running[index]
+            else:
+                ready.append((index, episode))
+        return ready
+
+    def _decide(self, ready, running, summary, bar, scores) -> None:
+        contexts = {}
+        for index, episode in list(ready):
+            try:
+                context = episode.agent.observe(episode.view)
+            except Exception:
+                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
+                del running[index]
+                ready.remove((index, episode))
+                continue
+            if context is not None:
+                contexts[index] = context
+        start = time.perf_counter()
+        candidates = self._propose(contexts)
+        summary.timings["swift"] += time.perf_counter() - start
+        for index, episode in ready:
+            start = time.perf_counter()
+            try:
+                decision = episode.agent.act(episode.view, candidates.get(index))
+            except BudgetExceeded as err:
+                summary.stopped = str(err)
+                log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+                del running[index]
+                continue
+            except Exception:
+                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
+                del running[index]
+                continue
+            summary.timings["agent"] += time.perf_counter() - start
+            episode.decision = decision
+            episode.executed = (
+                ground_go_to(decision.action, episode.view)
+                if self.settings.go_to_as_teleport
+                else decision.action
+            )
+            request = StepRequest(
+                episode.executed, self.settings.resolve_ambiguity, want_valid=self._want_valid
+            )
+            self.pool.submit(index, (episode.task_id, episode.variation), take_step, request)
+
+    def _propose(self, contexts: dict[int, str]) -> dict[int, list[str]]:
+        if not contexts:
+            return {}
+        if self.policy is None:
+            raise RuntimeError("an agent asked for Swift candidates but no policy is loaded")
+        k = self.settings.swift_candidates
+        if self.settings.batch_swift:
+            ranked = self.policy.propose(list(contexts.values()), k)
+            return dict(zip(contexts, ranked, strict=True))
+        return {i: self.policy.propose([c], k)[0] for i, c in contexts.items()}
+
+    def _finish(self, episode: _Episode, summary, bar, scores, *, error: str | None = None) -> None:
+        scores_seen = [s.score for s in episode.steps]
+        record = EpisodeRecord(
+            task_id=episode.task_id,
+            variation=episode.variation,
+            agent=self.agent_name,
+            config_hash=self.config_hash,
+            status="error" if error else "finished",
+            score=final_score(scores_seen),
+            steps=tuple(episode.steps),
+            error=error,
+            seconds=time.perf_counter() - episode.started,
+        )
+        self.log.append(record)
+        if error:
+            summary.errors += 1
+            log.warning(
+                "episode %s/%s failed (retried on the next run): %s",
+                episode.task_id,
+                episode.variation,
+                error.strip().splitlines()[-1],
+            )
+        else:
+            summary.finished += 1
+            scores.append(record.score)
+        if self.on_episode is not None:
+            self.on_episode(record)
+        bar.update(1)
+        bar.set_postfix(
+            mean_score=f"{statistics.mean(scores):.1f}" if scores else "-",
+            errors=summary.errors,
+            refresh=False,
+        )
+
+
+def _step_log(episode: _Episode, view: EnvView) -> StepLog:
+    decision = episode.decision
+    return StepLog(
+        action=decision.action,
+        executed=episode.executed,
+        observation=view.observation,
+        score=view.score,
+        reward=view.step.reward if view.step else 0,
+        module=decision.module,
+        llm_calls=tuple(decision.llm_calls),
+        info=dict(decision.info),
+    )

@@ -1,0 +1,262 @@
+"""The LLM backend: ``litellm.completion`` behind our cache, retries and budget.
+
+This module is the single retry owner: litellm's ``num_retries`` and the provider SDK's
+``max_retries`` are both set to 0, so one scripted 429 is exactly one extra request.
+litellm (4–6 s to import) is imported on the first call, never at import time.
+"""
+
+from __future__ import annotations
+
+import functools
+import logging
+import os
+import random
+import time
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from swiftsage.errors import ConfigError
+from swiftsage.llm.budget import Budget
+from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
+from swiftsage.llm.config import RetryConfig
+from swiftsage.llm.credentials import read_api_key
+from swiftsage.llm.errors import LLMError, LLMTimeout
+from swiftsage.llm.records import CallRecord, Completion
+
+log = logging.getLogger(__name__)
+
+Message = Mapping[str, str]
+_RETRYABLE_STATUS = frozenset({408, 409, 429})
+# local servers accept any key, but the OpenAI SDK refuses to send a request without one
+_PLACEHOLDER_KEY = "not-needed"
+
+
+@functools.cache
+def load_litellm() -> Any:
+    """Import litellm once, offline (bundled price map) and without its help banners."""
+    os.environ.setdefault("LITELLM_LOCAL_MODEL_COST_MAP", "True")
+    import litellm
+
+    litellm.suppress_debug_info = True
+    return litellm
+
+
+def register_provider(prefix: str, handler: Any) -> None:
+    """Serve models named ``<prefix>/...`` with a litellm ``CustomLLM`` handler."""
+    litellm = load_litellm()
+    others = [item for item in litellm.custom_provider_map if item["provider"] != prefix]
+    litellm.custom_provider_map = [*others, {"provider": prefix, "custom_handler": handler}]
+
+
+def _status(err: Exception) -> int | None:
+    status = getattr(err, "status_code", None)
+    return status if isinstance(status, int) else None
+
+
+def _retryable(err: Exception) -> bool:
+    litellm = load_litellm()
+    if isinstance(err, litellm.Timeout | litellm.APIConnectionError):
+        return True
+    status = _status(err)
+    return status is not None and (status in _RETRYABLE_STATUS or status >= 500)
+
+
+def _retry_after(err: Exception) -> float | None:
+    """The server's ``Retry-After`` (seconds), when it sent one."""
+    headers = getattr(err, "litellm_response_headers", None) or {}
+    try:
+        return float(headers.get("retry-after"))
+    except (TypeError, ValueError):
+        return None
+
+
+class LLM:
+    """``complete(messages, **params) -> Completion``: text plus a :class:`CallRecord`.
+
+    ``params`` override the configured ones for one call (``temperature``, ``max_tokens``
+    and any other ``litellm.completion`` argument). At temperature 0 a ``cache`` replays
+    identical calls; a ``budget`` refuses live calls once it is spent. Thread-safe.
+    """
+
+    def __init__(
+        self,
+        model: str,
+        *,
+        api_base: str | None = None,
+        api_key: str | None = None,
+        temperature: float = 0.0,
+        max_tokens: int = 1024,
+        timeout_s: float = 120.0,
+        params: Mapping[str, Any] | None = None,
+        retry: RetryConfig | None = None,
+        cache: ResponseCache | None = None,
+        budget: Budget | None = None,
+    ) -> None:
+        if max_tokens < 1 or timeout_s <= 0 or temperature < 0:
+            raise ConfigError(
+                f"llm: max_tokens ({max_tokens}) must be ≥ 1, timeout_s ({timeout_s}) > 0 "
+                f"and temperature ({temperature}) ≥ 0"
+            )
+        self.model = model
+        self.api_base = api_base
+        self._api_key = api_key or (_PLACEHOLDER_KEY if api_base else None)
+        self.params = {"temperature": temperature, "max_tokens": max_tokens, **(params or {})}
+        self.timeout_s = timeout_s
+        self.retry = retry or RetryConfig()
+        self.cache = cache
+        self.budget = budget
+
+    @classmethod
+    def from_config(cls, cfg: Any, *, budget_ledger: Path | None = None) -> LLM:
+        """Build from an ``llm/`` config; fails here (before any episode) on a missing key."""
+        from hydra.utils import instantiate
+
+        key = read_api_key(cfg.name, cfg.model, cfg.api_key_env)
+        if cfg.custom_provider is not None:
+            prefix, sep, _ = cfg.model.partition("/")
+            if not sep:
+                raise ConfigError(
+                    f"llm={cfg.name}: a custom provider serves models named '<provider>/<name>'"
+                    f", got model {cfg.model!r}"
+                )
+            register_provider(prefix, instantiate(cfg.custom_provider))
+        budget = None
+        if cfg.budget.max_tokens is not None or cfg.budget.max_usd is not None:
+            budget = Budget(cfg.budget.max_tokens, cfg.budget.max_usd, budget_ledger)
+        return cls(
+            cfg.model,
+            api_base=cfg.api_base,
+            api_key=key,
+            temperature=cfg.temperature,
+            max_tokens=cfg.max_tokens,
+            timeout_s=cfg.timeout_s,
+            params=OmegaConf.to_container(cfg.params, resolve=True)
+            if isinstance(cfg.params, DictConfig)
+            else dict(cfg.params),
+            retry=RetryConfig(**cfg.retry),
+            cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
+            budget=budget,
+        )
+
+    def __repr__(self) -> str:  # never shows the key
+        return f"LLM(model={self.model!r}, api_base={self.api_base!r})"
+
+    def complete(self, messages: Sequence[Message], **params: Any) -> Completion:
+        """One chat completion (from the cache when possible)."""
+        messages = [dict(m) for m in messages]
+        params = {**self.params, **params}
+        key = None
+        if self.cache is not None and params.get("temperature", 0) == 0:
+            key = cache_key(self.model, messages, params)
+            start = time.perf_counter()
+            hit = self.cache.get(key)
+            if hit is not None:
+                record = CallRecord(
+                    self.model,
+                    hit.prompt_tokens,
+                    hit.completion_tokens,
+                    time.perf_counter() - start,
+                    hit.cost_usd,
+                    cached=True,
+                    attempts=0,
+                )
+                return Completion(hit.text, record)
+        if self.budget is not None:
+            self.budget.check()
+        start = time.perf_counter()
+        response, attempts = self._call_with_retries(messages, params)
+        if not response.choices:
+            raise LLMError(f"{self.model} answered with no choices")
+        text = response.choices[0].message.content or ""
+        usage = getattr(response, "usage", None)
+        record = CallRecord(
+            self.model,
+            int(getattr(usage, "prompt_tokens", 0) or 0),
+            int(getattr(usage, "completion_tokens", 0) or 0),
+            time.perf_counter() - start,
+            self._cost(response),
+            cached=False,
+            attempts=attempts,
+        )
+        log.debug(
+            "llm %s: %d+%d tokens in %.2fs (%d attempts)",
+            self.model,
+            record.prompt_tokens,
+            record.completion_tokens,
+            record.latency_s,
+            attempts,
+        )
+        if self.budget is not None:
+            self.budget.charge(record)
+        if key is not None:
+            stored = CachedResponse(
+                text, record.prompt_tokens, record.completion_tokens, record.cost_usd
+            )
+            self.cache.put(key, self.model, stored)
+        return Completion(text, record)
+
+    def _call_with_retries(self, messages: list[dict], params: dict[str, Any]) -> tuple[Any, int]:
+        litellm = load_litellm()
+        attempts = self.retry.max_retries + 1
+        for attempt in range(1, attempts + 1):
+            try:
+                response = litellm.completion(
+                    model=self.model,
+                    messages=messages,
+                    api_base=self.api_base,
+                    api_key=self._api_key,
+                    timeout=self.timeout_s,
+                    num_retries=0,
+                    max_retries=0,
+                    **params,
+                )
+                return response, attempt
+            except Exception as err:
+                if not _retryable(err) or attempt == attempts:
+                    raise self._failure(err, attempt) from err
+                delay = self._delay(attempt, err)
+                log.warning(
+                    "llm %s: %s (attempt %d of %d); retrying in %.1fs",
+                    self.model,
+                    type(err).__name__,
+                    attempt,
+                    attempts,
+                    delay,
+                )
+                time.sleep(delay)
+        raise AssertionError("unreachable")
+
+    def _delay(self, attempt: int, err: Exception) -> float:
+        """Exponential backoff with jitter, at least the server's ``Retry-After``."""
+        delay = self.retry.backoff_s * 2 ** (attempt - 1) * random.uniform(0.8, 1.2)
+        retry_after = _retry_after(err)
+        if retry_after is not None:
+            delay = max(delay, retry_after)
+        return min(delay, self.retry.max_backoff_s)
+
+    def _failure(self, err: Exception, attempt: int) -> Exception:
+        litellm = load_litellm()
+        status = _status(err)
+        if status is None and not isinstance(err, litellm.APIConnectionError):
+            return err  # not an API failure but a bug: let it surface as it is
+        where = f" at {self.api_base}" if self.api_base else ""
+        detail = str(err).splitlines()[0] if str(err) else type(err).__name__
+        if isinstance(err, litellm.Timeout):
+            return LLMTimeout(
+                f"{self.model}{where} did not answer within llm.timeout_s={self.timeout_s}s "
+                f"({attempt} attempt(s)): {detail}"
+            )
+        return LLMError(
+            f"{self.model}{where} failed after {attempt} attempt(s)"
+            f"{f' with status {status}' if status else ''}: {detail}"
+        )
+
+    def _cost(self, response: Any) -> float | None:
+        """litellm's price of the call; ``None`` for models absent from its price map."""
+        try:
+            return float(load_litellm().completion_cost(completion_response=response))
+        except Exception:
+            return None

@@ -1,0 +1,45 @@
+"""The ``llm/`` config group's schema: which model, how to call it, cache and budget."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from omegaconf import MISSING
+
+
+@dataclass
+class RetryConfig:
+    """Retries on rate limits (429), server errors (5xx), timeouts and lost connections."""
+
+    max_retries: int = 4  # extra attempts after the first; 0 disables retrying
+    backoff_s: float = 1.0  # first wait; doubles on each retry
+    max_backoff_s: float = 30.0
+
+
+@dataclass
+class BudgetConfig:
+    """Stop the run once live (uncached) calls have spent this much; null: no limit."""
+
+    max_tokens: int | None = None  # prompt + completion tokens
+    max_usd: float | None = None  # needs a priced model (see README)
+
+
+@dataclass
+class LLMConfig:
+    """One LLM reached through litellm."""
+
+    name: str = MISSING
+    model: str = MISSING  # a litellm model string, e.g. gpt-4-0613, openai/<name>, ollama_chat/<m>
+    api_base: str | None = None  # an OpenAI-compatible server (vLLM, Ollama, a proxy)
+    api_key_env: str | None = None  # the environment variable holding the key; null: none needed
+    temperature: float = 0.0
+    max_tokens: int = 1024  # completion tokens per call
+    timeout_s: float = 120.0
+    params: dict[str, Any] = field(default_factory=dict)  # extra litellm.completion arguments
+    retry: RetryConfig = field(default_factory=RetryConfig)
+    cache: bool = True  # replay identical temperature-0 calls from the on-disk cache
+    cache_dir: str = "${paths.artifacts}/llm_cache"
+    budget: BudgetConfig = field(default_factory=BudgetConfig)
+    # a litellm custom provider (``_target_`` node) serving ``model``'s provider prefix in-process
+    custom_provider: dict[str, Any] | None = None

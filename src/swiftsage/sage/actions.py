@@ -1,0 +1,113 @@
+"""The formal action types (``PICK(x)``, ``POUR(a, b)``…) and their ScienceWorld forms.
+
+The table comes from the ``prompt/`` config, so the types the grounding prompt lists and
+the types the parser accepts are one list. It converts both ways: formal → ScienceWorld
+(``POUR(a, b)`` → ``pour a into b``) and ScienceWorld → formal (for demonstrations).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from swiftsage.errors import ConfigError
+
+_PLACEHOLDER = re.compile(r"\{(\d+)\}")
+
+
+class ActionError(ValueError):
+    """A formal action that cannot be written in ScienceWorld terms (the reason)."""
+
+
+def normalise_name(name: str) -> str:
+    """``pick up`` / ``Pick-Up`` / ``PICK_UP`` → ``PICK_UP``."""
+    return re.sub(r"[\s\-]+", "_", name.strip()).upper()
+
+
+def _arity(template: str) -> int:
+    indices = sorted({int(i) for i in _PLACEHOLDER.findall(template)})
+    if indices != list(range(len(indices))):
+        raise ConfigError(f"action template {template!r}: use {{0}}, {{1}}… without gaps")
+    return len(indices)
+
+
+def _reader(template: str) -> re.Pattern[str]:
+    """An anchored pattern reading ``template``'s arguments (each as long as possible)."""
+    parts = _PLACEHOLDER.split(template)
+    regex = "".join(
+        re.escape(part) if i % 2 == 0 else f"(?P<a{part}>.+)" for i, part in enumerate(parts)
+    )
+    return re.compile(rf"^{regex}$", re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class ActionType:
+    """One formal type: its ScienceWorld template for each number of arguments."""
+
+    name: str
+    forms: dict[int, str]
+
+    def render(self, args: Sequence[str]) -> str:
+        """The ScienceWorld action; a type with only a no-argument form ignores arguments."""
+        if len(args) in self.forms:
+            return self.forms[len(args)].format(*args)
+        if list(self.forms) == [0]:
+            return self.forms[0]
+        counts = " or ".join(str(n) for n in sorted(self.forms))
+        raise ActionError(f"{self.name} takes {counts} argument(s), got {len(args)}")
+
+    def formal(self, args: Sequence[str]) -> str:
+        return f"{self.name}({', '.join(args)})"
+
+
+class ActionTable:
+    """Look-ups by name or alias, and the ScienceWorld phrasings each type reads."""
+
+    def __init__(self, types: Iterable[Any]) -> None:
+        self.types: list[ActionType] = []
+        self._by_name: dict[str, ActionType] = {}
+        readers: list[tuple[int, int, re.Pattern[str], ActionType]] = []
+        for spec in types:
+            forms: dict[int, str] = {}
+            for template in spec.forms:
+                arity = _arity(template)
+                if arity in forms:
+                    raise ConfigError(
+                        f"action type {spec.name}: two forms take {arity} argument(s)"
+                    )
+                forms[arity] = template
+            if not forms:
+                raise ConfigError(f"action type {spec.name} has no ScienceWorld form")
+            action_type = ActionType(normalise_name(spec.name), forms)
+            for name in [spec.name, *spec.aliases]:
+                key = normalise_name(name)
+                if key in self._by_name:
+                    raise ConfigError(f"action type name or alias {name!r} is used twice")
+                self._by_name[key] = action_type
+            self.types.append(action_type)
+            for template in [*spec.forms, *spec.reads]:
+                literal = len(_PLACEHOLDER.sub("", template))
+                readers.append((literal, len(readers), _reader(template), action_type))
+        # the most specific phrasing first ("use {0} on {1}" before "use {0}"), then table order
+        readers.sort(key=lambda item: (-item[0], item[1]))
+        self._readers = [(pattern, action_type) for _, _, pattern, action_type in readers]
+
+    def find(self, name: str) -> ActionType | None:
+        return self._by_name.get(normalise_name(name))
+
+    def read(self, action: str) -> tuple[ActionType, list[str]] | None:
+        """The formal type and arguments of a ScienceWorld action string, if any."""
+        text = " ".join(action.split())
+        for pattern, action_type in self._readers:
+            match = pattern.match(text)
+            if match:
+                groups = match.groupdict()
+                return action_type, [groups[f"a{i}"].strip() for i in range(len(groups))]
+        return None
+
+    def to_formal(self, action: str) -> str | None:
+        """``pour a in b`` → ``POUR(a, b)``; ``None`` when no type reads it."""
+        found = self.read(action)
+        return found[0].formal(found[1]) if found else None

@@ -1,0 +1,125 @@
+"""The trained Swift artifact: ``<artifacts>/swift/<hash>/``, a ``save_pretrained`` folder.
+
+Besides the model and tokenizer it holds ``swiftsage.json`` (:class:`SwiftMeta`: the data
+format, K and step filter it was trained for, the best dev loss and step) and the resolved
+config (secrets removed). The folder name hashes everything that shapes the trained
+weights (the dataset, the model config without inference settings, the optimisation
+settings), so per-device batch size, workers, precision or logger never fork it.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+from transformers import PreTrainedModel, PreTrainedTokenizerBase
+
+from swiftsage.data.prepare import dataset_dir
+from swiftsage.errors import ConfigError, SwiftsageError
+from swiftsage.hashing import config_hash
+
+META_FILE = "swiftsage.json"
+# model.* settings that do not change the trained weights
+_UNHASHED_MODEL_KEYS = ("name", "generation")
+_UNHASHED_TRAIN_KEYS = ("batch_size", "eval_batch_size", "num_workers", "num_threads")
+_HASHED_TRAINER_KEYS = ("max_steps", "gradient_clip_val", "gradient_clip_algorithm")
+
+
+class MissingArtifactError(SwiftsageError):
+    """A trained Swift artifact that a run needs does not exist (or is incomplete)."""
+
+
+@dataclass(frozen=True)
+class SwiftMeta:
+    """What a Swift checkpoint was trained for, and how training went."""
+
+    data_format: str
+    k: int
+    drop_actions: list[str]
+    drop_action_prefixes: list[str]
+    max_source_length: int
+    model: str = ""
+    dataset: str = ""
+    config_hash: str = ""
+    best_step: int | None = None
+    best_val_loss: float | None = None
+    global_step: int = 0
+    lengths: list[dict[str, Any]] = field(default_factory=list)
+
+    def check_data(self, data_format: str, k: int) -> None:
+        check_trained_for(self.data_format, self.k, data_format, k)
+
+
+def check_trained_for(trained_format: str, trained_k: int, data_format: str, k: int) -> None:
+    """Refuse to feed a checkpoint inputs of another format or window than it was trained on."""
+    if (str(data_format), int(k)) != (str(trained_format), int(trained_k)):
+        raise ConfigError(
+            f"the Swift checkpoint was trained on data.format={trained_format} with "
+            f"data.k={trained_k}, but the config asks for data.format={data_format} with "
+            f"data.k={k}: use data.format={trained_format} data.k={trained_k}, or train a "
+            "checkpoint for this data"
+        )
+
+
+def prepared_dir(cfg: DictConfig) -> Path:
+    """``<artifacts>/data/<hash>``: where ``prepare`` writes the dataset that ``cfg`` describes."""
+    return dataset_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env)
+
+
+def swift_key(cfg: DictConfig) -> dict[str, Any]:
+    """The config content that names the artifact folder."""
+    model = OmegaConf.to_container(cfg.model, resolve=True, enum_to_str=True)
+    for key in _UNHASHED_MODEL_KEYS:
+        model.pop(key, None)
+    for key in _UNHASHED_TRAIN_KEYS:
+        model["train"].pop(key, None)
+    trainer = {key: cfg.trainer.get(key) for key in _HASHED_TRAINER_KEYS}
+    return {
+        "data": prepared_dir(cfg).name,
+        "model": model,
+        "trainer": trainer,
+    }
+
+
+def swift_dir(cfg: DictConfig) -> Path:
+    """``<artifacts>/swift/<hash>``: where the Swift trained under ``cfg`` is exported."""
+    return Path(cfg.paths.artifacts) / "swift" / config_hash(swift_key(cfg))
+
+
+def export_artifact(
+    model: PreTrainedModel,
+    tokenizer: PreTrainedTokenizerBase,
+    meta: SwiftMeta,
+    out: Path,
+    config_yaml: str,
+) -> Path:
+    """Write model, tokenizer, metadata and config to ``out.tmp``, then rename it to ``out``."""
+    tmp = out.with_name(out.name + ".tmp")
+    shutil.rmtree(tmp, ignore_errors=True)
+    tmp.mkdir(parents=True)
+    model.save_pretrained(str(tmp))
+    tokenizer.save_pretrained(str(tmp))
+    (tmp / "config.yaml").write_text(config_yaml)
+    (tmp / META_FILE).write_text(json.dumps(asdict(meta), indent=1))
+    shutil.rmtree(out, ignore_errors=True)
+    tmp.rename(out)
+    return out
+
+
+def is_artifact(path: Path) -> bool:
+    return (Path(path) / META_FILE).is_file()
+
+
+def read_meta(path: Path) -> SwiftMeta:
+    """The metadata of the artifact at ``path``."""
+    meta = Path(path) / META_FILE
+    if not meta.is_file():
+        raise MissingArtifactError(
+            f"{path} is not a trained Swift artifact (no {META_FILE}); train one with "
+            "`python run.py recipe=train ...`"
+        )
+    return SwiftMeta(**json.loads(meta.read_text()))

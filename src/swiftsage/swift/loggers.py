@@ -1,0 +1,76 @@
+"""The ``logger/`` group: a Lightning logger from config, the run's config, the artifact."""
+
+from __future__ import annotations
+
+import logging
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from hydra.utils import instantiate
+from lightning.pytorch.loggers import Logger, WandbLogger
+from lightning.pytorch.utilities import rank_zero_only
+from omegaconf import DictConfig, OmegaConf
+
+log = logging.getLogger(__name__)
+
+REDACTED = "<redacted>"
+_SECRET_KEY = re.compile(r"(^|[_-])(api_?key|key|token|secret|password|credentials?)$", re.I)
+
+
+def redact(value: Any) -> Any:
+    """``value`` with every entry whose key names a secret (``api_key``, ``token``…) hidden."""
+    if isinstance(value, dict):
+        return {
+            key: REDACTED if _SECRET_KEY.search(str(key)) and item is not None else redact(item)
+            for key, item in value.items()
+        }
+    if isinstance(value, list):
+        return [redact(item) for item in value]
+    return value
+
+
+def resolved_config(cfg: DictConfig) -> dict[str, Any]:
+    """The whole config, interpolations resolved, secrets removed."""
+    return redact(OmegaConf.to_container(cfg, resolve=True, enum_to_str=True))
+
+
+@dataclass
+class RunLogger:
+    """The Lightning logger of a run (``None``: ``logger=none``) and what it should upload."""
+
+    logger: Logger | None
+    upload_best: bool = False
+
+    @classmethod
+    def from_config(cls, node: DictConfig | None, save_dir: Path) -> RunLogger:
+        """Instantiate ``logger/<option>``; ``upload_best`` is ours, the rest the logger's."""
+        if not node or "_target_" not in node:
+            return cls(None)
+        settings = OmegaConf.to_container(node, resolve=True)
+        upload_best = bool(settings.pop("upload_best", False))
+        save_dir.mkdir(parents=True, exist_ok=True)
+        return cls(instantiate(settings, save_dir=str(save_dir)), upload_best)
+
+    def log_config(self, cfg: DictConfig) -> None:
+        if self.logger is not None:
+            self.logger.log_hyperparams(resolved_config(cfg))
+
+    @rank_zero_only
+    def log_artifact(self, path: Path, name: str, metadata: dict[str, Any]) -> None:
+        """Upload the exported checkpoint folder as a W&B model artifact (when enabled)."""
+        if not (self.upload_best and isinstance(self.logger, WandbLogger)):
+            return
+        import wandb
+
+        artifact = wandb.Artifact(name, type="model", metadata=metadata)
+        artifact.add_dir(str(path))
+        self.logger.experiment.log_artifact(artifact, aliases=["best", "latest"])
+        log.info("logged %s to W&B as the model artifact %r", path, name)
+
+    @rank_zero_only
+    def finish(self) -> None:
+        """Close the W&B run (offline runs are then complete on disk, ready for ``wandb sync``)."""
+        if isinstance(self.logger, WandbLogger):
+            self.logger.experiment.finish()

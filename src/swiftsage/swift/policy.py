@@ -1,0 +1,160 @@
+"""Swift as a policy: ranked next-action candidates for many episodes in one forward pass."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import torch
+from hydra.utils import instantiate
+from omegaconf import DictConfig
+from transformers import PreTrainedModel, PreTrainedTokenizerBase
+
+from swiftsage.data.formats import ExecutedStep
+from swiftsage.swift.artifact import (
+    MissingArtifactError,
+    check_trained_for,
+    is_artifact,
+    read_meta,
+    swift_dir,
+)
+from swiftsage.swift.backbone import load_pretrained
+from swiftsage.swift.context import ContextBuilder
+
+
+def pick_device(device: str = "auto") -> torch.device:
+    """``auto``: the first GPU when there is one, else the CPU."""
+    if device == "auto":
+        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
+    return torch.device(device)
+
+
+class SwiftPolicy:
+    """Beam search over a seq2seq model; ``propose`` batches contexts across episodes.
+
+    ``context`` builds an episode's input with the data's own formatter and step filter
+    (:class:`ContextBuilder`), so live inputs are byte-identical to training inputs.
+    """
+
+    def __init__(
+        self,
+        model: PreTrainedModel,
+        tokenizer: PreTrainedTokenizerBase,
+        contexts: ContextBuilder,
+        *,
+        num_beams: int = 5,
+        num_return_sequences: int = 5,
+        max_new_tokens: int = 16,
+        max_source_length: int = 1024,
+        batch_size: int = 16,
+        device: str = "auto",
+    ) -> None:
+        self.device = pick_device(device)
+        self.model = model.to(self.device).eval()
+        self.tokenizer = tokenizer
+        self.contexts = contexts
+        self.num_beams = num_beams
+        self.num_return_sequences = num_return_sequences
+        self.max_new_tokens = max_new_tokens
+        self.max_source_length = max_source_length
+        self.batch_size = batch_size
+
+    @classmethod
+    def from_artifact(
+        cls,
+        path: Path,
+        *,
+        data_format: str | None = None,
+        k: int | None = None,
+        **settings: object,
+    ) -> SwiftPolicy:
+        """Load an exported Swift; with ``data_format``/``k`` refuse a checkpoint for other data."""
+        meta = read_meta(path)
+        if data_format is not None or k is not None:
+            meta.check_data(data_format or meta.data_format, k if k is not None else meta.k)
+        model, tokenizer = load_pretrained(Path(path))
+        contexts = ContextBuilder.create(
+            meta.data_format, meta.k, meta.drop_actions, meta.drop_action_prefixes
+        )
+        settings.setdefault("max_source_length", meta.max_source_length)
+        return cls(model, tokenizer, contexts, **settings)
+
+    def context(
+        self, task: str, executed: Sequence[ExecutedStep], look: str, inventory: str
+    ) -> str:
+        """The input for the next action of an episode (see :class:`ContextBuilder`)."""
+        return self.contexts(task, executed, look, inventory)
+
+    @torch.inference_mode()
+    def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
+        """Up to ``k`` distinct, non-empty actions per context, best first.
+
+        Beam search keeps ``max(num_beams, k)`` beams and returns them all; candidates that
+        decode to the same text or to nothing are dropped, so a context may get fewer than
+        ``k``. Contexts are sorted by length and run ``batch_size`` at a time.
+        """
+        k = k or self.num_return_sequences
+        beams = max(self.num_beams, k)
+        order = sorted(range(len(contexts)), key=lambda i: len(contexts[i]), reverse=True)
+        ranked: list[list[str]] = [[] for _ in contexts]
+        for start in range(0, len(order), self.batch_size):
+            chunk = order[start : start + self.batch_size]
+            inputs = self.tokenizer(
+                [contexts[i] for i in chunk],
+                padding=True,
+                truncation=True,
+                max_length=self.max_source_length,
+                return_tensors="pt",
+            ).to(self.device)
+            outputs = self.model.generate(
+                **inputs,
+                num_beams=beams,
+                num_return_sequences=beams,
+                max_new_tokens=self.max_new_tokens,
+                min_new_tokens=1,
+                do_sample=False,
+            )
+            texts = self.tokenizer.batch_decode(outputs, skip_special_tokens=True)
+            for row, index in enumerate(chunk):
+                ranked[index] = _distinct(texts[row * beams : (row + 1) * beams], k)
+        return ranked
+
+
+def load_policy(cfg: DictConfig, *, device: str = "auto") -> SwiftPolicy:
+    """The Swift that ``cfg`` describes: its trained artifact, or a released checkpoint.
+
+    Inference settings come from ``cfg.model.generation``; the data format and K must be
+    those the checkpoint was trained for.
+    """
+    model_cfg, data = cfg.model, cfg.data
+    generation = dict(model_cfg.generation)
+    if model_cfg.trainable:
+        path = swift_dir(cfg)
+        if not is_artifact(path):
+            raise MissingArtifactError(
+                f"no trained Swift for this config at {path}; train it with `python run.py "
+                f"recipe=train data={data.name} model={model_cfg.name}` (plus this run's "
+                "other data/model/trainer overrides)"
+            )
+        return SwiftPolicy.from_artifact(
+            path, data_format=data.format, k=data.k, device=device, **generation
+        )
+    trained_for = model_cfg.trained_for
+    check_trained_for(trained_for.format, trained_for.k, data.format, data.k)
+    model, tokenizer = instantiate(model_cfg.backbone).load(None)
+    return SwiftPolicy(
+        model,
+        tokenizer,
+        ContextBuilder.from_data_config(data),
+        max_source_length=model_cfg.max_source_length,
+        device=device,
+        **generation,
+    )
+
+
+def _distinct(candidates: Sequence[str], k: int) -> list[str]:
+    kept: list[str] = []
+    for text in (candidate.strip() for candidate in candidates):
+        if text and text not in kept:
+            kept.append(text)
+    return kept[:k]

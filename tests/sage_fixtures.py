@@ -1,0 +1,33 @@
+"""Recorded simulator data for the Sage tests (made by ``tests/data/record_sage_fixtures.py``)."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from swiftsage.env.records import StepRecord
+from swiftsage.sage import SageState
+
+DATA = Path(__file__).parent / "data"
+DEMO_STORE = DATA / "trajectories"  # holds train/2-1.jsonl only
+PLAN_TEXT = (
+    "A1: The thermometer (kitchen, now in the inventory) and unknown substance B "
+    "(bathroom).\n"
+    "A2: Unknown substance B.\n"
+    "A3: 1. focus on the thermometer 2. pick up and focus on substance B 3. measure it "
+    "4. place it in the right box.\n"
+    "A4: Done: focus on the thermometer. Now: get unknown substance B in the bathroom.\n"
+    "A5: 'pick up unknown substance' failed: the substance is in the bathroom, not here."
+)
+
+
+def episode_state() -> SageState:
+    """Task 2-1 after 8 actions (three rooms, a focus, two failed actions)."""
+    data = json.loads((DATA / "sage_episode.json").read_text())
+    return SageState(
+        data["task_id"],
+        data["task_description"],
+        tuple(StepRecord.from_dict(step) for step in data["steps"]),
+        data["look"],
+        data["inventory"],
+    )

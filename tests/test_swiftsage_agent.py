@@ -1,0 +1,177 @@
+"""The SwiftSage agent on real ScienceWorld episodes, with the real litellm client talking
+to the scripted local server: every switch condition, and the buffer's failure limit."""
+
+from types import SimpleNamespace
+
+import pytest
+
+from llm_server import Reply
+from recipes.evaluate import evaluate
+from swiftsage.agents.base import EpisodeInfo
+from swiftsage.agents.swiftsage import SwiftSageAgent
+from swiftsage.env.session import episode_seed
+from swiftsage.evaluate.episode import EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.llm import LLM
+from swiftsage.llm.config import RetryConfig
+from swiftsage.sage.sage import Sage
+from swiftsage.swift.context import ContextBuilder
+from swiftsage.tasks import get_task
+
+PLAN = "Q1: a non-living thing, e.g. the bowl in the kitchen.\nQ4: go to the kitchen.\nQ5: none."
+
+
+class Episode:
+    """Plays one real episode, standing in for the evaluator (with scripted Swift beams)."""
+
+    def __init__(self, session, agent, task_id="4-2", variation=225):
+        self.session, self.agent = session, agent
+        spec = EpisodeSpec(task_id, variation, "easy", 100)
+        self.view = start_episode(session, spec)
+        task = get_task(task_id)
+        agent.reset(
+            EpisodeInfo(task, variation, self.view.task_description, episode_seed(task, variation)),
+            self.view,
+        )
+        self.context = agent.observe(self.view)
+
+    def step(self, candidates=()):
+        decision = self.agent.act(self.view, list(candidates))
+        self.view = take_step(self.session, StepRequest(decision.action))
+        self.context = self.agent.observe(self.view)
+        return decision
+
+
+@pytest.fixture
+def agent(compose_cfg, llm_server):
+    cfg = compose_cfg()
+    llm = LLM(
+        "openai/scripted",
+        api_base=llm_server.base_url,
+        retry=RetryConfig(max_retries=0),
+        cache=None,
+    )
+    sage = Sage.from_config(llm, cfg.prompt, trajectories=None)
+    contexts = ContextBuilder.create("v4", 10)
+    return SwiftSageAgent(contexts, sage, cfg.switch)
+
+
+def test_swift_acts_while_nothing_is_wrong(session, agent, llm_server):
+    episode = Episode(session, agent)
+    assert episode.context.startswith("Your task is to find a(n) non-living thing")
+    decision = episode.step(["look at bowl", "teleport to kitchen"])
+    assert decision.module == "swift" and decision.action in ("look at bowl", "teleport to kitchen")
+    assert llm_server.count == 0
+
+
+def test_an_invalid_swift_action_hands_over_to_sage(session, agent, llm_server):
+    llm_server.script(
+        Reply(PLAN, prompt_tokens=700), Reply("Action 1: TELEPORT(kitchen)", prompt_tokens=500)
+    )
+    episode = Episode(session, agent)
+    decision = episode.step(["fly to the moon", "dance"])
+    assert decision.module == "sage" and decision.action == "teleport to kitchen"
+    assert decision.info["reason"] == "invalid" and decision.info["buffer"] == 1
+    assert [c["prompt_tokens"] for c in decision.llm_calls] == [700, 500]
+    assert episode.view.observation == "You teleport to the kitchen."
+    assert episode.context is not None  # the buffer is spent: Swift again
+
+
+def test_a_critical_focus_waits_for_sage(session, agent, llm_server):
+    llm_server.script(Reply(PLAN), Reply("Action 1: TELEPORT(kitchen)"))
+    episode = Episode(session, agent)
+    decision = episode.step(["focus on agent"])
+    assert decision.info["reason"] == "critical" and decision.module == "sage"
+    # once Sage has run, Swift may focus (on something valid) by itself
+    focus = next(a for a in episode.view.valid_actions if a.startswith("focus on"))
+    assert episode.step([focus]).module == "swift"
+
+
+def test_an_exception_after_swifts_action_hands_over(session, agent, llm_server):
+    episode = Episode(session, agent)
+    episode.step(["teleport to kitchen"])
+    assert episode.step(["mix bowl"]).module == "swift"  # valid, but it achieves nothing
+    assert "does not appear to produce anything" in episode.view.observation
+    llm_server.script(Reply(PLAN), Reply("Action 1: LOOK(bowl)"))
+    decision = episode.step(["look at chair"])
+    assert decision.info["reason"] == "exception" and decision.action == "look at bowl"
+
+
+def test_being_stuck_for_five_steps_hands_over(session, agent, llm_server):
+    episode = Episode(session, agent)
+    episode.step(["teleport to kitchen"])
+    looks = ["look at chair", "look at counter", "look at bowl", "look at painting", "look at soap"]
+    for action in looks:  # five steps without reward: Swift keeps acting until then
+        assert not agent.stuck()
+        assert episode.step([action]).module == "swift"
+    assert agent.stuck()
+    llm_server.script(Reply(PLAN), Reply("Action 1: TELEPORT(hallway)"))
+    decision = episode.step(["look at chair"])
+    assert decision.info["reason"] == "stuck" and decision.action == "teleport to hallway"
+
+
+def test_the_buffer_stops_after_two_consecutive_failures(session, agent, llm_server):
+    buffer = [
+        "TELEPORT(kitchen)",
+        "PICK(unicorn)",
+        "LOOK(bowl)",
+        "OPEN(the moon)",
+        "OPEN(the sun)",
+        "LOOK(chair)",
+    ]
+    text = "\n".join(f"Action {i}: {a}" for i, a in enumerate(buffer, start=1))
+    llm_server.script(Reply(PLAN), Reply(text))
+    episode = Episode(session, agent)
+    first = episode.step(["fly"])
+    assert first.module == "sage" and first.info["buffer"] == 6
+    # PICK(unicorn) is invalid (one failure), LOOK(bowl) is next: still in the buffer
+    assert episode.context is None and agent.failures == 1
+    assert episode.step().action == "look at bowl" and agent.failures == 0
+    # OPEN(the moon), OPEN(the sun): two failures in a row end the buffer before LOOK(chair)
+    assert not agent.buffer and episode.context is not None
+    assert episode.step(["look at counter"]).module == "swift"
+    assert llm_server.count == 2
+
+
+def test_nothing_parsable_twice_falls_back_to_swift(session, agent, llm_server):
+    llm_server.script(Reply(PLAN), Reply("I am not sure."), Reply("Still not sure."))
+    episode = Episode(session, agent)
+    decision = episode.step(["focus on agent"])
+    assert decision.module == "swift" and decision.info["buffer"] == 0
+    assert llm_server.count == 3  # plan, ground, one re-prompt
+    assert decision.action == "focus on agent" or decision.action == "look around"
+
+
+def test_the_switch_rules_come_from_config(compose_cfg):
+    cfg = compose_cfg("switch.stuck_window=3", "switch.max_buffer_failures=1")
+    agent = SwiftSageAgent(ContextBuilder.create("v4", 10), SimpleNamespace(), cfg.switch)
+    assert agent.switch.stuck_window == 3 and agent.switch.max_buffer_failures == 1
+    assert agent.signals_exception("You can't do that.")
+    assert not agent.signals_exception("The door is now open.")
+
+
+def test_swiftsage_end_to_end_with_the_tiny_policy(tiny_stack, compose_cfg, llm_server, tmp_path):
+    """The evaluator runs SwiftSage: Swift (t5_tiny) batched, Sage over real HTTP."""
+
+    def respond(body):
+        prompt = body["messages"][-1]["content"]
+        if "Action 1:" in prompt:
+            return Reply("Action 1: TELEPORT(kitchen)\nAction 2: LOOK(bowl)", prompt_tokens=400)
+        return Reply(PLAN, prompt_tokens=900)
+
+    llm_server.responder = respond
+    cfg = compose_cfg(
+        *tiny_stack, "recipe=evaluate", "agent=swiftsage", "eval=smoke", "eval.tasks=[4-2]",
+        "eval.variations_per_task=1", "eval.step_limit=12", "llm=vllm",
+        "llm.model=openai/scripted", f"llm.api_base={llm_server.base_url}",
+        "llm.retry.max_retries=0", f"paths.outputs={tmp_path}",
+    )  # fmt: skip
+    run = evaluate(cfg, tmp_path / "hydra")
+    [record] = run.results.tasks
+    assert record.episodes == 1 and run.summary.errors == 0
+    [episode] = EpisodeLog(run.folder / "episodes.jsonl")
+    modules = {step.module for step in episode.steps}
+    assert "swift" in modules or "sage" in modules
+    sage_steps = [s for s in episode.steps if s.info.get("sage_call")]
+    assert sage_steps and all(s.tokens > 0 for s in sage_steps)
+    assert llm_server.count >= 2 and record.tokens_per_action > 0 and record.sage_calls >= 1
