@@ -47,3 +47,43 @@ def test_typos_and_wrong_types_fail_at_composition(compose_cfg, override):
 def test_unknown_option_lists_the_available_ones(compose_cfg):
     with pytest.raises(MissingConfigException, match="paper"):
         compose_cfg("data=nope")
+
+
+@pytest.mark.parametrize("option", options("agent"))
+def test_every_agent_option_composes_and_builds(compose_cfg, option):
+    from hydra.utils import instantiate
+
+    cfg = compose_cfg(f"agent={option}")
+    assert cfg.agent.name == option
+    assert callable(instantiate(cfg.agent.build))
+
+
+@pytest.mark.parametrize("option", options("switch"))
+def test_every_switch_option_composes(compose_cfg, option):
+    cfg = compose_cfg(f"switch={option}")
+    assert cfg.switch.stuck_window >= 1 and cfg.switch.max_buffer_failures >= 1
+
+
+@pytest.mark.parametrize("option", options("eval"))
+def test_every_eval_option_composes(compose_cfg, option):
+    cfg = compose_cfg(f"eval={option}")
+    assert cfg.eval.split in ("train", "dev", "test") and cfg.eval.step_limit >= 1
+
+
+@pytest.mark.parametrize("option", options("experiment"))
+def test_every_experiment_composes(compose_cfg, option):
+    cfg = compose_cfg(f"+experiment={option}")
+    assert cfg.recipe._target_.startswith("recipes.")
+
+
+def test_the_paper_protocol_is_the_default(compose_cfg):
+    cfg = compose_cfg("+experiment=swiftsage_gpt4")
+    assert (cfg.eval.split, cfg.eval.variations_per_task, cfg.eval.step_limit) == ("test", 10, 300)
+    assert cfg.eval.simplifications == "easy" and cfg.llm.name == "gpt4"
+    assert (cfg.switch.stuck_window, cfg.switch.max_buffer_failures) == (5, 2)
+    assert cfg.agent.name == "swiftsage" and cfg.model.name == "flan_t5_large"
+
+
+def test_a_command_line_choice_beats_the_experiments(compose_cfg):
+    cfg = compose_cfg("+experiment=swiftsage_gpt4", "llm=claude", "model=swift_sw")
+    assert cfg.llm.name == "claude" and cfg.model.name == "swift_sw"

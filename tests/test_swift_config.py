@@ -10,9 +10,10 @@ from lightning import Trainer
 from omegaconf import OmegaConf
 
 from swiftsage.errors import ConfigError
+from swiftsage.llm.credentials import REDACTED, redact_secrets
 from swiftsage.swift.artifact import swift_dir
 from swiftsage.swift.backbone import ModelLoadError, Pretrained, ScratchT5
-from swiftsage.swift.loggers import REDACTED, RunLogger, redact
+from swiftsage.swift.loggers import RunLogger
 from swiftsage.swift.training import train_swift, world_size
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -125,7 +126,7 @@ def test_secrets_are_removed_from_the_logged_config():
         "hf_token": "x",
         "tags": [{"password": "p"}],
     }
-    assert redact(cfg) == {
+    assert redact_secrets(cfg) == {
         "llm": {"api_key": REDACTED, "max_new_tokens": 16},
         "hf_token": REDACTED,
         "tags": [{"password": REDACTED}],

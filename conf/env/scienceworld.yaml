@@ -4,7 +4,10 @@ defaults:
   - _self_
 
 num_workers: 2            # JVMs side by side (each ~1 GB with the heap cap below)
-java_opts: ["-Xmx1g"]     # without a cap the heap grows to 2-4.6 GB per JVM
+# a 1 GB heap (uncapped it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT
+# leave the other core to the other worker (measured: README, Benchmarks)
+java_opts: ["-Xmx1g", "-XX:+UseParallelGC", "-XX:ParallelGCThreads=1",
+            "-XX:-TieredCompilation", "-XX:CICompilerCount=2"]
 quiet: true               # drop the simulator's ~75 KB/step of debug printing
 deterministic: true       # same world and gold path on every load of a variation
 max_attempts: 3           # runs of a job when its JVM dies

@@ -11,6 +11,8 @@ from enum import StrEnum
 
 from hydra.core.config_store import ConfigStore
 
+from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
+from swiftsage.env.session import JAVA_OPTS
 from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.tasks import TASK_IDS
@@ -28,7 +30,7 @@ class EnvConfig:
     """The simulator workers and the episode settings used for evaluation."""
 
     num_workers: int = 2
-    java_opts: list[str] = field(default_factory=lambda: ["-Xmx1g"])
+    java_opts: list[str] = field(default_factory=lambda: list(JAVA_OPTS))
     quiet: bool = True
     deterministic: bool = True
     max_attempts: int = 3
@@ -122,3 +124,5 @@ def register_schemas() -> None:
     store.store(group="switch", name="schema", node=SwitchConfig)
     store.store(group="llm", name="schema", node=LLMConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
+    store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
+    store.store(group="prompt", name="react_schema", node=ReActPromptConfig)  # and Reflexion

@@ -51,6 +51,14 @@ class SimulatorDied(SimulatorError):
 DETERMINISTIC_JAVA_OPTS = ("-XX:+UnlockExperimentalVMOptions", "-XX:hashCode=2")
 
 
+# A 1 GB heap (uncapped, it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT,
+# so that a JVM's background work does not take the core another worker needs.
+JAVA_OPTS = (
+    "-Xmx1g", "-XX:+UseParallelGC", "-XX:ParallelGCThreads=1", "-XX:-TieredCompilation",
+    "-XX:CICompilerCount=2",
+)  # fmt: skip
+
+
 @dataclass(frozen=True)
 class JvmOptions:
     """How to launch the simulator's JVM.
@@ -60,7 +68,7 @@ class JvmOptions:
     1.2.3 draws them from JVM-global state, so they change from one load to the next.
     """
 
-    java_opts: tuple[str, ...] = ("-Xmx1g",)
+    java_opts: tuple[str, ...] = JAVA_OPTS
     quiet: bool = True
     deterministic: bool = True
     jar_path: str | None = None

@@ -17,7 +17,9 @@ from swiftsage.llm.errors import MissingCredentials
 
 REDACTED = "***"
 # key names whose values are secrets (``api_key_env`` holds a variable *name*: not secret)
-_SECRET_KEY = re.compile(r"(?i)(^|_)(api_?key|secret|password|passwd|token|access_token)$")
+_SECRET_KEY = re.compile(
+    r"(?i)(^|_)(api_?key|secret|password|passwd|token|access_token|credentials?)$"
+)
 _SECRET_ENV = re.compile(r"(?i)(KEY|TOKEN|SECRET|PASSWORD)")
 _MIN_SECRET_LEN = 8
 

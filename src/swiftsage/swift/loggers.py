@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import logging
-import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -13,27 +12,14 @@ from lightning.pytorch.loggers import Logger, WandbLogger
 from lightning.pytorch.utilities import rank_zero_only
 from omegaconf import DictConfig, OmegaConf
 
+from swiftsage.llm.credentials import redact_secrets
+
 log = logging.getLogger(__name__)
-
-REDACTED = "<redacted>"
-_SECRET_KEY = re.compile(r"(^|[_-])(api_?key|key|token|secret|password|credentials?)$", re.I)
-
-
-def redact(value: Any) -> Any:
-    """``value`` with every entry whose key names a secret (``api_key``, ``token``…) hidden."""
-    if isinstance(value, dict):
-        return {
-            key: REDACTED if _SECRET_KEY.search(str(key)) and item is not None else redact(item)
-            for key, item in value.items()
-        }
-    if isinstance(value, list):
-        return [redact(item) for item in value]
-    return value
 
 
 def resolved_config(cfg: DictConfig) -> dict[str, Any]:
     """The whole config, interpolations resolved, secrets removed."""
-    return redact(OmegaConf.to_container(cfg, resolve=True, enum_to_str=True))
+    return redact_secrets(cfg)
 
 
 @dataclass
