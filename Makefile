@@ -28,7 +28,7 @@ $(STAMP): pyproject.toml
 install: $(STAMP)  ## create .venv and install swiftsage with pinned dependencies
 
 quickstart: install  ## install, then run the main job offline on CPU
-	$(PY) run.py data=tiny
+	$(PY) run.py +experiment=quickstart
 
 test: install  ## install, then run the default test suite (under ~10 min on 2 cores)
 	$(PY) -m pytest -m "not slow" -q
@@ -44,6 +44,7 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/collect.py
 	$(PY) benchmarks/train.py
 	$(PY) benchmarks/sage.py
+	$(PY) benchmarks/baselines.py
 
 clean:  ## remove caches (keeps artifacts/ and .venv)
 	rm -rf .pytest_cache .ruff_cache outputs

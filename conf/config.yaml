@@ -26,7 +26,7 @@ hydra:
   run:
     dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
-    dir: ${paths.outputs}/multirun/${hydra:runtime.choices.recipe}
+    dir: ${paths.outputs}/multirun
     subdir: ${hydra.job.override_dirname}
   job:
     config:

@@ -14,11 +14,13 @@ from swiftsage.evaluate.session import EvalRun
 
 def pipeline(cfg: DictConfig, output_dir: Path) -> EvalRun:
     """Each stage is skipped when the artifact its config hashes to already exists."""
-    if cfg.agent.uses_swift and cfg.model.trainable:
-        from swiftsage.swift.training import train_swift
-
+    trains = cfg.agent.uses_swift and cfg.model.trainable
+    if trains or "demos" in cfg.agent.get("parts", []):  # the baselines' demonstrations
         prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), force=cfg.force,
                      progress=cfg.progress)  # fmt: skip
+    if trains:
+        from swiftsage.swift.training import train_swift
+
         train_swift(cfg, output_dir / "train")
     run = evaluate(cfg, output_dir)
     report = render_report(Path(cfg.paths.outputs) / "runs", eval_name=cfg.eval.name)

@@ -162,7 +162,13 @@ def test_template_mistakes_are_config_errors(prompt):
         SagePrompts(unknown).plan(memory)
 
 
-@pytest.mark.parametrize("option", sorted(p.stem for p in (CONF / "prompt").glob("*.yaml")))
+# Sage's options (typed by `schema`); the baselines' prompts are tested in test_baselines_parts
+SAGE_PROMPTS = sorted(
+    p.stem for p in (CONF / "prompt").glob("*.yaml") if "\n  - schema\n" in p.read_text()
+)
+
+
+@pytest.mark.parametrize("option", SAGE_PROMPTS)
 def test_every_prompt_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"prompt={option}")
     assert cfg.prompt.name == option and cfg.prompt.version >= 1

@@ -4,6 +4,11 @@ Per step the evaluator hands each agent the new view (:meth:`Agent.observe`, whi
 return a Swift context), ranks the contexts of all running episodes in one batched
 :meth:`SwiftPolicy.propose` call, and then calls :meth:`Agent.act` with the candidates
 (``None`` when the agent asked for none). ``observe`` and ``act`` alternate, once per step.
+
+An agent that plays an episode several times (Reflexion) also has ``retry(score)``: the
+evaluator calls it when a trial ends, with the trial's score; a :class:`Retry` asks for
+another trial (the episode is loaded afresh and ``reset`` called again on the same agent),
+``None`` ends the episode. Agents without ``retry`` play one trial.
 """
 
 from __future__ import annotations
@@ -32,6 +37,14 @@ class Decision:
 
     action: str
     module: str
+    llm_calls: tuple[dict[str, Any], ...] = ()
+    info: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Retry:
+    """A request to replay the episode, with the LLM calls made to prepare for it."""
+
     llm_calls: tuple[dict[str, Any], ...] = ()
     info: dict[str, Any] = field(default_factory=dict)
 

@@ -33,7 +33,7 @@ def plot_trajectories(runs: Mapping[str, Sequence[EpisodeRecord]], path: Path) -
             for record in (
                 r for r in records if r.task_id == task.task_id and r.status == "finished"
             ):
-                scores = [0] + [max(s.score, 0) for s in record.steps]
+                scores = [0] + [max(s.score, 0) for s in record.reported_steps]
                 ax.plot(range(len(scores)), scores, color=colours[name], alpha=0.55, lw=1.2)
         ax.set_title(f"{task.task_id} ({task.length_class})", fontsize=9)
         ax.set_ylim(-3, 103)

@@ -33,6 +33,24 @@ class StepLog:
         )
 
 
+@dataclass(frozen=True)
+class TrialRecord:
+    """One trial of an agent that replays its episode (Reflexion): its score, how many of
+    the episode's steps it took, and the LLM calls made after it (the reflection)."""
+
+    score: int
+    steps: int
+    llm_calls: tuple[dict[str, Any], ...] = ()
+    info: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def tokens(self) -> int:
+        return sum(
+            int(c.get("prompt_tokens", 0)) + int(c.get("completion_tokens", 0))
+            for c in self.llm_calls
+        )
+
+
 def final_score(scores: list[int]) -> int:
     """The paper's episode score: the last non-negative score (a fatal −100 is undone)."""
     return next((s for s in reversed(scores) if s >= 0), 0)
@@ -49,6 +67,9 @@ class EpisodeRecord:
     steps: tuple[StepLog, ...]
     error: str | None = None
     seconds: float = 0.0
+    # one entry per trial for agents that replay the episode (``steps`` holds every trial's
+    # steps in order; ``score`` is the best trial's, the paper's Reflexion convention)
+    trials: tuple[TrialRecord, ...] = ()
 
     @property
     def key(self) -> EpisodeKey:
@@ -56,11 +77,22 @@ class EpisodeRecord:
 
     @property
     def tokens(self) -> int:
-        return sum(step.tokens for step in self.steps)
+        return sum(step.tokens for step in self.steps) + sum(t.tokens for t in self.trials)
+
+    @property
+    def reported_steps(self) -> tuple[StepLog, ...]:
+        """The steps of the trial the score comes from (the first best one), or all steps."""
+        if not self.trials:
+            return self.steps
+        best = max(range(len(self.trials)), key=lambda i: (self.trials[i].score, -i))
+        start = sum(t.steps for t in self.trials[:best])
+        return self.steps[start : start + self.trials[best].steps]
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
         data["steps"] = [asdict(step) for step in self.steps]
+        if not self.trials:  # agents that play one trial keep the original layout
+            del data["trials"]
         return data
 
     @classmethod
@@ -68,7 +100,11 @@ class EpisodeRecord:
         steps = tuple(
             StepLog(**{**s, "llm_calls": tuple(s.get("llm_calls", ()))}) for s in data["steps"]
         )
-        return cls(**{**data, "steps": steps})
+        trials = tuple(
+            TrialRecord(**{**t, "llm_calls": tuple(t.get("llm_calls", ()))})
+            for t in data.get("trials", ())
+        )
+        return cls(**{**data, "steps": steps, "trials": trials})
 
 
 class EpisodeLog:

@@ -24,7 +24,13 @@ from swiftsage.evaluate.episode import (
     start_episode,
     take_step,
 )
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
+from swiftsage.evaluate.records import (
+    EpisodeLog,
+    EpisodeRecord,
+    StepLog,
+    TrialRecord,
+    final_score,
+)
 from swiftsage.llm.errors import BudgetExceeded
 from swiftsage.tasks import get_task
 
@@ -75,6 +81,8 @@ class _Episode:
     executed: str = ""
     steps: list[StepLog] = field(default_factory=list)
     started: float = field(default_factory=time.perf_counter)
+    trials: list[TrialRecord] = field(default_factory=list)  # finished trials (retrying agents)
+    trial_start: int = 0  # index in ``steps`` where the current trial began
 
 
 class Evaluator:
@@ -147,15 +155,18 @@ class Evaluator:
                 continue
             task_id, variation = todo.popleft()
             running[index] = _Episode(task_id, variation, self.make_agent())
-            spec = EpisodeSpec(
-                task_id,
-                variation,
-                self.settings.simplifications,
-                self.settings.step_limit,
-                gold_path=self._want_gold,
-                want_valid=self._want_valid,
-            )
-            self.pool.submit(index, (task_id, variation), start_episode, spec)
+            self._load(index, running[index])
+
+    def _load(self, index: int, episode: _Episode) -> None:
+        spec = EpisodeSpec(
+            episode.task_id,
+            episode.variation,
+            self.settings.simplifications,
+            self.settings.step_limit,
+            gold_path=self._want_gold,
+            want_valid=self._want_valid,
+        )
+        self.pool.submit(index, (episode.task_id, episode.variation), start_episode, spec)
 
     def _advance(self, running, summary, bar, scores) -> list[tuple[int, _Episode]]:
         """Collect step results (all in flight when batching, so Swift sees them together)."""
@@ -190,12 +201,37 @@ class Evaluator:
                 episode.steps.append(_step_log(episode, view))
                 summary.steps += 1
             episode.view = view
-            if view.done or len(episode.steps) >= self.settings.step_limit:
-                self._finish(episode, summary, bar, scores)
-                del running[index]
-            else:
+            trial_steps = len(episode.steps) - episode.trial_start
+            if not view.done and trial_steps < self.settings.step_limit:
                 ready.append((index, episode))
+                continue
+            try:
+                if self._next_trial(index, episode):
+                    continue
+                self._finish(episode, summary, bar, scores)
+            except BudgetExceeded as err:
+                summary.stopped = str(err)
+                log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+            except Exception:
+                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
+            del running[index]
         return ready
+
+    def _next_trial(self, index: int, episode: _Episode) -> bool:
+        """Close a retrying agent's trial; reload the episode when it asks for another."""
+        retry = getattr(episode.agent, "retry", None)
+        if retry is None:
+            return False
+        steps = episode.steps[episode.trial_start :]
+        score = final_score([s.score for s in steps])
+        again = retry(score)
+        calls, info = (again.llm_calls, dict(again.info)) if again else ((), {})
+        episode.trials.append(TrialRecord(score, len(steps), tuple(calls), info))
+        if again is None:
+            return False
+        episode.trial_start, episode.view = len(episode.steps), None
+        self._load(index, episode)
+        return True
 
     def _decide(self, ready, running, summary, bar, scores) -> None:
         contexts = {}
@@ -250,16 +286,18 @@ class Evaluator:
 
     def _finish(self, episode: _Episode, summary, bar, scores, *, error: str | None = None) -> None:
         scores_seen = [s.score for s in episode.steps]
+        trial_scores = [t.score for t in episode.trials]
         record = EpisodeRecord(
             task_id=episode.task_id,
             variation=episode.variation,
             agent=self.agent_name,
             config_hash=self.config_hash,
             status="error" if error else "finished",
-            score=final_score(scores_seen),
+            score=max(trial_scores) if trial_scores else final_score(scores_seen),
             steps=tuple(episode.steps),
             error=error,
             seconds=time.perf_counter() - episode.started,
+            trials=tuple(episode.trials),
         )
         self.log.append(record)
         if error:

@@ -1,0 +1,12 @@
+# Sage alone (an ablation, no published row): Sage plans and grounds an action buffer each
+# time the buffer is empty; no Swift. Buffer failures end a buffer by the switch/ rules.
+name: sage_only
+paper_row: null
+uses_swift: false
+uses_llm: true
+parts: [sage]   # built once per run (swiftsage.agents.factory)
+build:
+  _target_: swiftsage.agents.sage_only.SageOnlyAgent
+  _partial_: true
+  switch: ${switch}
+  fallback_action: look around    # when Sage gives nothing usable

@@ -1,0 +1,9 @@
+# @package _global_
+# SayCan with GPT-4 (paper Table 1, 33.82 overall) on the 270 test episodes: prepare (the oracle
+# trajectories its demonstrations come from) → evaluate. Needs OPENAI_API_KEY.
+defaults:
+  - override /recipe: pipeline
+  - override /agent: saycan
+  - override /llm: gpt4
+  - override /data: paper
+  - override /eval: test10

@@ -1,0 +1,129 @@
+"""In-context examples for the baselines: whole oracle trajectories of the train split.
+
+Paper §4.2: "the complete trajectories of one or two training variations from the same
+task type". Only ``<store>/train/<task_id>.jsonl`` is read, so no dev or test variation
+can leak into a prompt. Per task type the shortest successful trajectories are used (ties:
+lowest variation); the first always, cut to ``max_steps`` when longer, and a second one
+only when both fit in ``max_steps``. With a :class:`SubgoalWriter` (ReAct, Reflexion) the
+turns carry the derived subgoal thoughts.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from swiftsage.baselines.subgoals import SubgoalWriter
+from swiftsage.baselines.templates import TemplateSet, prompt_name
+from swiftsage.baselines.turns import Turn, act_turn
+from swiftsage.data.trajectories import Trajectory, TrajectoryStore
+from swiftsage.env.records import StepRecord
+from swiftsage.errors import ConfigError
+from swiftsage.jsonl import read_lines
+
+log = logging.getLogger(__name__)
+
+DEMO_SPLIT = "train"
+
+
+@dataclass(frozen=True)
+class Demo:
+    task_id: str
+    variation: int
+    task: str
+    turns: tuple[Turn, ...]
+    truncated: bool
+
+    @property
+    def actions(self) -> int:
+        return sum(1 for t in self.turns if not t.thought)
+
+
+class TrajectoryDemos:
+    """Demonstrations per task type, read lazily from a trajectory store."""
+
+    def __init__(self, root: Path, cfg: Any, writer: SubgoalWriter | None = None) -> None:
+        self.store = TrajectoryStore(Path(root))
+        if cfg.count > 0 and not self.store.root.is_dir():
+            raise ConfigError(
+                f"no oracle trajectories at {self.store.root} for the demonstrations: run "
+                "`python run.py recipe=prepare` first, or set prompt.demos.count=0"
+            )
+        self.cfg = cfg
+        self.skip = tuple(p.lower() for p in cfg.skip_prefixes)
+        self.writer = writer
+        self._cache: dict[str, tuple[Demo, ...]] = {}
+
+    def for_task(self, task_id: str) -> tuple[Demo, ...]:
+        if task_id not in self._cache:
+            self._cache[task_id] = self._load(task_id)
+        return self._cache[task_id]
+
+    def _load(self, task_id: str) -> tuple[Demo, ...]:
+        if self.cfg.count <= 0:
+            return ()
+        shard = self.store.shard(DEMO_SPLIT, task_id)
+        if not shard.is_file():
+            log.warning("no train trajectories of task %s in %s: no demonstration", task_id, shard)
+            return ()
+        good = [Trajectory.from_dict(r) for r in read_lines(shard)]
+        good = [t for t in good if t.status == "success" and t.split == DEMO_SPLIT]
+        good.sort(key=lambda t: (len(t.steps), t.variation))
+        demos: list[Demo] = []
+        limit = self.cfg.max_steps
+        for trajectory in good[: self.cfg.count]:
+            demo = self.render(trajectory)
+            used = sum(d.actions for d in demos)
+            if demos and limit is not None and used + demo.actions > limit:
+                break
+            demos.append(demo if demos else self._cut(demo))
+        return tuple(demos)
+
+    def render(self, trajectory: Trajectory) -> Demo:
+        """``trajectory`` as turns: actions with observations (and thoughts, with a writer)."""
+        chars = self.cfg.observation_chars
+        turns: list[Turn] = []
+        segments = self.writer.segments(trajectory.steps) if self.writer else []
+        groups: list[tuple[str, Sequence[StepRecord]]] = [("", trajectory.steps)]
+        if segments:
+            groups = [
+                (self.writer.plan_thought(segments) if i == 0 else
+                 self.writer.next_thought(segments, i), s.steps)
+                for i, s in enumerate(segments)
+            ]  # fmt: skip
+        for thought, steps in groups:
+            if thought:
+                turns.append(Turn(thought=thought))
+            for step in steps:
+                if not step.action.lower().startswith(self.skip):
+                    turns.append(act_turn(step.action, step.observation, step.score, chars))
+        return Demo(trajectory.task_id, trajectory.variation,
+                    trajectory.task_description.strip(), tuple(turns), truncated=False)  # fmt: skip
+
+    def _cut(self, demo: Demo) -> Demo:
+        """The first demonstration, cut after ``max_steps`` actions."""
+        limit = self.cfg.max_steps
+        if limit is None or demo.actions <= limit:
+            return demo
+        turns, seen = [], 0
+        for turn in demo.turns:
+            if not turn.thought:
+                if seen == limit:
+                    break
+                seen += 1
+            turns.append(turn)
+        return Demo(demo.task_id, demo.variation, demo.task, tuple(turns), truncated=True)
+
+
+def demos_from_config(store: Path, prompt: Any) -> TrajectoryDemos:
+    """Demonstrations for a baseline ``prompt/`` option; with thoughts when it has subgoals."""
+    writer = None
+    if "subgoals" in prompt:
+        templates = TemplateSet(
+            prompt.subgoals, ("plan", "next"), prompt_name(prompt), "prompt.subgoals."
+        )
+        writer = SubgoalWriter(prompt.subgoals, templates)
+    return TrajectoryDemos(store, prompt.demos, writer)
