@@ -10,7 +10,7 @@ defaults:
   - logger: wandb          # offline unless logger.mode=online
   - llm: gpt4              # Sage's LLM (llm=smollm2_local runs offline, no key)
   - prompt: sage_paper     # Sage's prompt templates (versioned)
-  - agent: oracle          # who plays: oracle, random, …
+  - agent: swiftsage       # who plays: swiftsage, swift_only, oracle, random, baselines
   - eval: test10           # which episodes: the paper's 270 test episodes
   - switch: paper          # when SwiftSage hands over from Swift to Sage
 

@@ -9,6 +9,7 @@ from datasets import load_from_disk
 from lightning import Callback
 from omegaconf import open_dict
 
+from swiftsage.llm.credentials import REDACTED
 from swiftsage.swift.artifact import is_artifact, prepared_dir, read_meta, swift_dir
 from swiftsage.swift.checkpoint_io import AtomicCheckpointIO
 from swiftsage.swift.training import MissingDatasetError, OutOfMemory, train_swift
@@ -160,7 +161,7 @@ def test_wandb_runs_offline_with_the_resolved_config_and_no_secrets(
     assert is_artifact(result.path) and read_meta(result.path).global_step == 4
     (run_file,) = (tmp_path / "out" / "wandb").glob("offline-run-*/run-*.wandb")
     records = run_file.read_bytes()
-    assert b"abc-secret-123" not in records and b"<redacted>" in records
+    assert b"abc-secret-123" not in records and REDACTED.encode() in records
     assert b'"name":"t5_tiny"' in records  # the resolved model config
     assert f"swift-{result.path.name}".encode() in records  # the best checkpoint as an artifact
     assert b"model.safetensors" in records

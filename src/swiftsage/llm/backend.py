@@ -41,6 +41,7 @@ def load_litellm() -> Any:
     import litellm
 
     litellm.suppress_debug_info = True
+    logging.getLogger("LiteLLM").setLevel(logging.WARNING)  # one INFO line per call otherwise
     return litellm
 
 

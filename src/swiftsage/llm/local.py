@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import importlib.util
 import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -20,19 +22,34 @@ _LOCK = threading.Lock()  # one load at a time; one generation at a time per pro
 _MODELS: dict[tuple[Path, str], tuple[Any, Any]] = {}
 
 
-def _load_model(folder: Path, file: str, threads: int | None) -> tuple[Any, Any]:
+def _load_model(folder: Path, file: str) -> tuple[Any, Any]:
     """Tokenizer and model, loaded once per process (dequantising takes ~25 s)."""
     with _LOCK:
         if (folder, file) not in _MODELS:
-            import torch
             from transformers import AutoModelForCausalLM, AutoTokenizer
 
-            if threads:
-                torch.set_num_threads(threads)
             tokenizer = AutoTokenizer.from_pretrained(folder, gguf_file=file)
             model = AutoModelForCausalLM.from_pretrained(folder, gguf_file=file)
             _MODELS[folder, file] = (tokenizer, model.eval())
         return _MODELS[folder, file]
+
+
+@contextmanager
+def _torch_threads(threads: int | None) -> Iterator[None]:
+    """Run with ``threads`` torch threads, then restore the process's setting.
+
+    The simulators wait while Sage thinks, so generation may use every core even when the
+    rest of the process keeps torch to one thread next to them.
+    """
+    import torch
+
+    previous = torch.get_num_threads()
+    if threads:
+        torch.set_num_threads(threads)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(previous)
 
 
 class GGUFChatModel(litellm.CustomLLM):
@@ -59,7 +76,7 @@ class GGUFChatModel(litellm.CustomLLM):
 
     def _load(self) -> tuple[Any, Any]:
         if self._loaded is None:
-            self._loaded = _load_model(self.model_dir(), self.file, self.threads)
+            self._loaded = _load_model(self.model_dir(), self.file)
         return self._loaded
 
     def completion(
@@ -84,7 +101,7 @@ class GGUFChatModel(litellm.CustomLLM):
             )
         temperature = float(optional_params.get("temperature") or 0.0)
         sampling = {"do_sample": True, "temperature": temperature} if temperature > 0 else {}
-        with _LOCK, torch.inference_mode():
+        with _LOCK, torch.inference_mode(), _torch_threads(self.threads):
             output = net.generate(
                 **inputs,
                 max_new_tokens=max_new,

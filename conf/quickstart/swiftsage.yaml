@@ -1,0 +1,14 @@
+# @package _global_
+# quickstart job: SwiftSage with the offline SmolLM2 on two short episodes. The tiny Swift
+# asks for help at almost every step and each Sage call takes the CPU some seconds, so the
+# episode is kept short; a real run uses the experiments of the README.
+defaults:
+  - override /agent: swiftsage
+  - override /llm: smollm2_local
+
+eval:
+  tasks: ["4-2", "7-1"]
+  variations_per_task: 1
+  step_limit: 10
+llm:
+  max_tokens: 128

@@ -1,0 +1,36 @@
+"""``python run.py +experiment=quickstart`` end to end, in a subprocess, with tiny settings."""
+
+import subprocess
+import sys
+from pathlib import Path
+
+from llm_server import Reply
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_the_quickstart_runs_the_whole_loop(llm_server, tmp_path):
+    def respond(body):
+        if "Action 1:" in body["messages"][-1]["content"]:
+            return Reply("Action 1: TELEPORT(kitchen)\nAction 2: LOOK(bowl)")
+        return Reply("A1: a bowl. A4: go to the kitchen. A5: none.")
+
+    llm_server.responder = respond
+    tiny = [
+        "trainer.max_steps=8", "model.train.val_every_n_steps=4", "eval.tasks=[4-2]",
+        "eval.variations_per_task=1", "eval.step_limit=10",
+        # the scripted server stands in for the offline SmolLM2 (its own test is slow)
+        "llm=vllm", "llm.model=openai/scripted", f"llm.api_base={llm_server.base_url}",
+        f"paths.artifacts={tmp_path}/artifacts", f"paths.outputs={tmp_path}/outputs",
+    ]  # fmt: skip
+    proc = subprocess.run(
+        [sys.executable, "run.py", "+experiment=quickstart", *tiny], cwd=ROOT,
+        capture_output=True, text=True, timeout=600,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    assert proc.stdout.count("episodes played") == 3
+    runs = tmp_path / "outputs" / "runs"
+    assert {p.name for p in runs.iterdir()} == {"oracle", "swift_only", "swiftsage"}
+    assert list(runs.glob("swiftsage/*/trajectories.png"))
+    assert "| Task | oracle@" in proc.stdout and "swiftsage@" in proc.stdout
+    assert llm_server.count >= 2
