@@ -43,6 +43,7 @@ lint: install  ## ruff
 bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/collect.py
 	$(PY) benchmarks/train.py
+	$(PY) benchmarks/evaluate.py
 	$(PY) benchmarks/sage.py
 	$(PY) benchmarks/baselines.py
 

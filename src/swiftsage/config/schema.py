@@ -87,7 +87,7 @@ class EvalConfig:
     step_limit: int = 300
     simplifications: str = "easy"
     go_to_as_teleport: bool = True
-    batch_swift: bool = True
+    batch_swift: bool | None = None  # null: batch when Swift runs on a GPU
     swift_candidates: int = 5
     plot: bool = True
 

@@ -62,6 +62,7 @@ class RunSummary:
     stopped: str | None = None  # why the run stopped early (a budget), if it did
     seconds: float = 0.0
     steps: int = 0
+    tokens: int = 0  # LLM tokens of the episodes played in this run
     # where the time went (seconds): simulator steps and loads (valid-action lists
     # included), valid-action lists alone, Swift's batched proposals, agents' own work
     # (Sage's LLM calls included)
@@ -310,12 +311,14 @@ class Evaluator:
             )
         else:
             summary.finished += 1
+            summary.tokens += record.tokens
             scores.append(record.score)
         if self.on_episode is not None:
             self.on_episode(record)
         bar.update(1)
         bar.set_postfix(
             mean_score=f"{statistics.mean(scores):.1f}" if scores else "-",
+            tokens=f"{summary.tokens:,}",
             errors=summary.errors,
             refresh=False,
         )

@@ -36,10 +36,14 @@ class EvalRun:
     plot: Path | None
 
 
-def settings_from(cfg: DictConfig) -> EvalSettings:
+def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettings:
+    """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident Swift."""
     e = cfg.eval
+    batch = e.batch_swift
+    if batch is None:
+        batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
     return EvalSettings(e.simplifications, e.step_limit, cfg.env.resolve_ambiguity,
-                        e.go_to_as_teleport, e.batch_swift, e.swift_candidates)  # fmt: skip
+                        e.go_to_as_teleport, batch, e.swift_candidates)  # fmt: skip
 
 
 def select_episodes(pool: EnvPool, cfg: DictConfig) -> list[tuple[str, int]]:
@@ -80,7 +84,7 @@ def evaluate_agent(
         episodes = select_episodes(pool, cfg)
         evaluator = Evaluator(
             pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
-            episode_log=episode_log, settings=settings_from(cfg), policy=policy,
+            episode_log=episode_log, settings=settings_from(cfg, policy), policy=policy,
             on_episode=tracker.on_episode if tracker else None, progress=cfg.progress,
         )  # fmt: skip
         summary = evaluator.run(episodes)
