@@ -12,6 +12,11 @@ from swiftsage import jsonl
 EpisodeKey = tuple[str, int, str, str]  # task id, variation, agent, config hash
 
 
+def call_tokens(calls: tuple[dict[str, Any], ...]) -> int:
+    """Prompt plus completion tokens of recorded LLM calls."""
+    return sum(int(c.get("prompt_tokens", 0)) + int(c.get("completion_tokens", 0)) for c in calls)
+
+
 @dataclass(frozen=True)
 class StepLog:
     """One agent step: what it chose, what ran, what came back, and what it cost."""
@@ -27,10 +32,7 @@ class StepLog:
 
     @property
     def tokens(self) -> int:
-        return sum(
-            int(c.get("prompt_tokens", 0)) + int(c.get("completion_tokens", 0))
-            for c in self.llm_calls
-        )
+        return call_tokens(self.llm_calls)
 
 
 @dataclass(frozen=True)
@@ -45,10 +47,7 @@ class TrialRecord:
 
     @property
     def tokens(self) -> int:
-        return sum(
-            int(c.get("prompt_tokens", 0)) + int(c.get("completion_tokens", 0))
-            for c in self.llm_calls
-        )
+        return call_tokens(self.llm_calls)
 
 
 def final_score(scores: list[int]) -> int:
