@@ -17,6 +17,16 @@ def test_gold_replay_of_a_short_task_reaches_100(session):
     assert [s.action for s in steps] == actions
 
 
+def test_a_gold_path_does_not_depend_on_what_the_jvm_loaded_before(session):
+    paint = get_task("6-2")  # its oracle searches the rooms for the art studio
+    with ScienceWorldSession() as fresh:
+        fresh.load(paint, 0, gold_path=True)
+        expected = fresh.gold_actions()
+    session.load(paint, 18, gold_path=True)  # a search plan made in another world
+    session.load(paint, 0, gold_path=True)
+    assert session.gold_actions() == expected
+
+
 def test_step_records_the_state_before_the_action(session):
     first_look = session.load(get_task("4-2"), 0)
     opened = session.step("open door to kitchen")

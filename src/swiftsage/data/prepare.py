@@ -17,6 +17,7 @@ from swiftsage.data.collect import Collector, CollectReport
 from swiftsage.data.formats import make_formatter
 from swiftsage.data.selection import StepFilter, check_splits
 from swiftsage.env import EnvPool, JvmOptions, validate_simplifications
+from swiftsage.env.session import DETERMINISTIC_RULES
 from swiftsage.errors import ConfigError
 from swiftsage.hashing import config_hash
 from swiftsage.tasks import resolve_tasks
@@ -38,6 +39,7 @@ def trajectory_store_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> 
     """Gold replays depend only on the simulator and its settings: share them across datasets."""
     key = {
         "scienceworld": version("scienceworld"),
+        "determinism": DETERMINISTIC_RULES if env.deterministic else None,
         "simplifications": data.simplifications,
         "step_limit": data.collect_step_limit,
     }

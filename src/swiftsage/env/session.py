@@ -49,6 +49,9 @@ class SimulatorDied(SimulatorError):
 # insertion order, so (with the random generator reseeded at every load) an episode no
 # longer depends on what the JVM did before it.
 DETERMINISTIC_JAVA_OPTS = ("-XX:+UnlockExperimentalVMOptions", "-XX:hashCode=2")
+# What a deterministic session fixes; it keys the trajectory store, so gold replays made
+# under other rules (or none) are never mixed with these.
+DETERMINISTIC_RULES = "constant identity hashes, reseeded random, fresh search plans"
 
 
 # A 1 GB heap (uncapped, it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT,
@@ -168,11 +171,16 @@ class ScienceWorldSession:
         self._server = self._gateway.jvm.scienceworld.runtime.pythonapi.PythonInterface()
         if self.options.quiet:
             self._silence_jvm()
-        self._random = None
+        self._random = self._search_paths = None
         if self.options.deterministic:
-            jvm = self._gateway.jvm
-            self._random = jvm.java.lang.Class.forName("scala.util.Random$").getField("MODULE$")
-            self._random = self._random.get(None)
+            self._random = self._scala_object("scala.util.Random$")
+            paths = self._scala_object("scienceworld.goldagent.PathFinder$")
+            self._search_paths = paths.precomputedExhaustivePaths()
+
+    def _scala_object(self, class_name: str) -> Any:
+        """The JVM's instance of a Scala ``object`` (its ``MODULE$`` field)."""
+        jvm_class = self._gateway.jvm.java.lang.Class.forName(class_name)
+        return jvm_class.getField("MODULE$").get(None)
 
     def _silence_jvm(self) -> None:
         """Send the simulator's debug printing (~75 KB per step) to a null stream."""
@@ -237,13 +245,17 @@ class ScienceWorldSession:
         """Load ``variation`` of ``task`` and return the initial ``look around`` text.
 
         A deterministic session first reseeds the simulator's random generator from
-        (task, variation). ``reset()`` is never used: after a gold-path load it regenerates
-        the gold path on every call (seconds on long tasks).
+        (task, variation) and empties the oracle's cache of room-search plans (stock 1.2.3
+        keeps the plan made in the first world that needed one and reuses it in every later
+        world, so a gold path depended on what was loaded before). ``reset()`` is never
+        used: after a gold-path load it regenerates the gold path on every call (seconds on
+        long tasks).
         """
         simplifications = validate_simplifications(simplifications, task)
         if self._random is not None:
             with self._jvm():
                 self._random.setSeed(episode_seed(task, variation))
+                self._search_paths.clear()
         self._call("load", task.sw_name, int(variation), simplifications, bool(gold_path))
         look = str(self._call("freeActionLook"))
         if look.startswith("ERROR"):
