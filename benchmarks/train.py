@@ -9,9 +9,10 @@ batches, each run in a fresh process (so each peak-memory figure is its own) and
 of ``--repeats`` runs kept (the cores are shared). Every epoch covers the same examples, so
 the two modes do identical work apart from padding; the first epoch is warm-up and is not
 timed. Prints examples/s, source tokens/s (non-padding), padded vs real source tokens per
-batch, peak RSS and the ratio; then ``SwiftPolicy.propose`` (5 beams, 5 candidates)
-per context at batch 1 and batch 8 on dev contexts with the model just trained, and the
-encoder's share of it.
+batch, peak RSS and the ratio; then ``SwiftPolicy.propose`` (5 beams, 5 candidates) per
+context at batch 1 and batch 8 on dev contexts with the model just trained, with 1 torch
+thread and with all cores, next to ``transformers``' ``generate`` for the same beams and
+the encoder alone.
 """
 
 from __future__ import annotations
@@ -130,7 +131,7 @@ def train_run(
             batch_size=8,
             device="cpu",
         )
-        result.update(propose_latency(policy, contexts))
+        result.update(propose_latency(policy, contexts), beams=policy.num_beams)
     return result
 
 
@@ -147,19 +148,29 @@ def per_context_ms(run: Any, contexts: list[str], batch: int, repeats: int = 3) 
 
 @torch.inference_mode()
 def propose_latency(policy: SwiftPolicy, contexts: list[str]) -> dict[str, float]:
-    """``propose`` and the encoder alone, per context, at batch 1 and batch 8."""
+    """Per context at batch 1 and 8, with 1 and all torch threads: ``propose``, the same
+    beams from ``transformers``' ``generate``, and the encoder alone (the floor per context).
+    """
+    beams = policy.num_beams
+
+    def generate(chunk: list[str]) -> None:
+        inputs = policy.tokenizer(chunk, padding=True, return_tensors="pt")
+        policy.model.generate(**inputs, num_beams=beams, num_return_sequences=beams,
+                              max_new_tokens=policy.max_new_tokens, min_new_tokens=1)  # fmt: skip
 
     def encode(chunk: list[str]) -> None:
-        inputs = policy.tokenizer(chunk, padding=True, return_tensors="pt")
-        policy.model.get_encoder()(**inputs)
+        policy.model.get_encoder()(**policy.tokenizer(chunk, return_tensors="pt"))
 
-    policy.propose(contexts[:8])  # warm-up
-    return {
-        "propose_b1_ms": per_context_ms(policy.propose, contexts, 1),
-        "propose_b8_ms": per_context_ms(policy.propose, contexts, 8),
-        "encoder_b1_ms": per_context_ms(encode, contexts, 1),
-        "encoder_b8_ms": per_context_ms(encode, contexts, 8),
-    }
+    figures, threads = {}, torch.get_num_threads()
+    for count in sorted({1, os.cpu_count() or 1}):
+        torch.set_num_threads(count)
+        policy.propose(contexts[:8])  # warm-up
+        for batch in (1, 8):
+            figures[f"propose_b{batch}_t{count}"] = per_context_ms(policy.propose, contexts, batch)
+            figures[f"generate_b{batch}_t{count}"] = per_context_ms(generate, contexts, batch)
+        figures[f"encoder_t{count}"] = per_context_ms(encode, contexts, 1)
+    torch.set_num_threads(threads)
+    return figures
 
 
 def main() -> None:
@@ -204,14 +215,26 @@ def main() -> None:
         )
     ratio = runs[True]["examples_per_s"] / runs[False]["examples_per_s"]
     print(f"\nlength grouping: {ratio:.2f}x examples/s over random batches (target >= 1.5x)")
-    grouped = runs[True]
-    b1, b8 = grouped["propose_b1_ms"], grouped["propose_b8_ms"]
-    e1, e8 = grouped["encoder_b1_ms"], grouped["encoder_b8_ms"]
+    print_propose(runs[True])
+
+
+def print_propose(figures: dict[str, float]) -> None:
+    """The ``propose`` latency table and its batch-8 over batch-1 ratios."""
     print(
-        f"propose (5 beams, 5 candidates): {b1:.1f} ms per context at batch 1, {b8:.1f} ms at "
-        f"batch 8 -> {b1 / b8:.2f}x contexts/s (target >= 3x)\n"
-        f"  of which the encoder: {e1:.1f} ms at batch 1, {e8:.1f} ms at batch 8"
+        f"\npropose ({figures['beams']:.0f} beams and candidates), ms per context; "
+        "generate(): transformers' beam search, same beams"
     )
+    print("| torch threads | propose b1 | b8 | ratio | generate() b1 | b8 | ratio | encoder |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for count in sorted({1, os.cpu_count() or 1}):
+        ours = [figures[f"propose_b{batch}_t{count}"] for batch in (1, 8)]
+        theirs = [figures[f"generate_b{batch}_t{count}"] for batch in (1, 8)]
+        print(
+            f"| {count} | {ours[0]:.1f} | {ours[1]:.1f} | {ours[0] / ours[1]:.2f}x | "
+            f"{theirs[0]:.1f} | {theirs[1]:.1f} | {theirs[0] / theirs[1]:.2f}x | "
+            f"{figures[f'encoder_t{count}']:.1f} |"
+        )
+    print("batched propose target: >= 3x contexts/s at batch 8 over batch 1")
 
 
 def best_of(results: list[dict[str, Any]]) -> dict[str, Any]:

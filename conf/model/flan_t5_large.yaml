@@ -32,4 +32,4 @@ generation:
   num_beams: 5
   num_return_sequences: 5  # candidates per context (propose's default k)
   max_new_tokens: 16
-  batch_size: 16           # contexts per generate() call
+  batch_size: 16           # contexts per beam search

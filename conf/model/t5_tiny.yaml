@@ -40,5 +40,5 @@ generation:
   num_beams: 5
   num_return_sequences: 5
   max_new_tokens: 16
-  batch_size: 2            # contexts per generate() call; on 2 CPU cores, batches of 4-16
-                           # were no faster (or slower) per context than 2
+  batch_size: 8            # contexts per beam search; on 2 CPU cores batch 8 ran 1.5-2x
+                           # the contexts/s of batch 1 (benchmarks/train.py)

@@ -19,6 +19,7 @@ from swiftsage.swift.artifact import (
     swift_dir,
 )
 from swiftsage.swift.backbone import load_pretrained
+from swiftsage.swift.beam_search import beam_search
 from swiftsage.swift.context import ContextBuilder
 
 
@@ -89,9 +90,11 @@ class SwiftPolicy:
     def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
         """Up to ``k`` distinct, non-empty actions per context, best first.
 
-        Beam search keeps ``max(num_beams, k)`` beams and returns them all; candidates that
-        decode to the same text or to nothing are dropped, so a context may get fewer than
-        ``k``. Contexts are sorted by length and run ``batch_size`` at a time.
+        Beam search (:func:`beam_search`) keeps ``max(num_beams, k)`` beams and returns them
+        all; candidates that decode to the same text or to nothing are dropped, so a context
+        may get fewer than ``k``. Contexts are sorted by length and run ``batch_size`` at a
+        time. On a CPU each context is encoded on its own: there, attention over padding
+        costs more than a batched encoder saves.
         """
         k = k or self.num_return_sequences
         beams = max(self.num_beams, k)
@@ -106,17 +109,17 @@ class SwiftPolicy:
                 max_length=self.max_source_length,
                 return_tensors="pt",
             ).to(self.device)
-            outputs = self.model.generate(
-                **inputs,
+            generations = beam_search(
+                self.model,
+                inputs["input_ids"],
+                inputs["attention_mask"],
                 num_beams=beams,
-                num_return_sequences=beams,
                 max_new_tokens=self.max_new_tokens,
-                min_new_tokens=1,
-                do_sample=False,
+                encoder_batch_size=1 if self.device.type == "cpu" else None,
             )
-            texts = self.tokenizer.batch_decode(outputs, skip_special_tokens=True)
-            for row, index in enumerate(chunk):
-                ranked[index] = _distinct(texts[row * beams : (row + 1) * beams], k)
+            for index, ids in zip(chunk, generations, strict=True):
+                texts = self.tokenizer.batch_decode(ids, skip_special_tokens=True)
+                ranked[index] = _distinct(texts, k)
         return ranked
 
 
