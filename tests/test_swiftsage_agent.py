@@ -14,6 +14,7 @@ from swiftsage.evaluate.episode import EpisodeSpec, StepRequest, start_episode, 
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
+from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.sage import Sage
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.tasks import get_task
@@ -148,6 +149,9 @@ def test_the_switch_rules_come_from_config(compose_cfg):
     assert agent.switch.stuck_window == 3 and agent.switch.max_buffer_failures == 1
     assert agent.signals_exception("You can't do that.")
     assert not agent.signals_exception("The door is now open.")
+    assert not agent.signals_exception("The stove is nothing special.")  # "not" as a word
+    assert agent.signals_exception("NO KNOWN ACTION MATCHES THAT INPUT.")
+    assert not PhraseMatcher([])("You can't do that.")  # no phrases: nothing is a failure
 
 
 def test_swiftsage_end_to_end_with_the_tiny_policy(tiny_stack, compose_cfg, llm_server, tmp_path):

@@ -15,9 +15,9 @@ from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.swift_only import is_valid
-from swiftsage.agents.swiftsage import exception_pattern
 from swiftsage.env.records import StepRecord
 from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 
 
@@ -28,7 +28,7 @@ class SageOnlyAgent(NoSwift):
     def __init__(self, sage: Any, switch: Any, fallback_action: str = "look around") -> None:
         self.sage = sage
         self.max_failures = switch.max_buffer_failures
-        self._exception = exception_pattern(switch.exception_phrases)
+        self.signals_exception = PhraseMatcher(switch.exception_phrases)
         self.fallback_action = fallback_action
         self.task_id = ""
         self.task = ""
@@ -45,7 +45,7 @@ class SageOnlyAgent(NoSwift):
     def observe(self, view: EnvView) -> str | None:
         if view.step is not None:
             self.steps.append(view.step)
-            failed = bool(self._exception.search(view.step.observation))
+            failed = self.signals_exception(view.step.observation)
             self.failures = self.failures + 1 if failed else 0
         return None
 

@@ -11,7 +11,6 @@ actions, and control returns to Swift when it is empty.
 
 from __future__ import annotations
 
-import re
 from collections import deque
 from collections.abc import Sequence
 from typing import Any
@@ -19,13 +18,8 @@ from typing import Any
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate, is_valid
 from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
-
-
-def exception_pattern(phrases: Sequence[str]) -> re.Pattern[str]:
-    """Matches any phrase as whole words, case-insensitively."""
-    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
-    return re.compile(rf"(?<!\w)(?:{alternatives})(?!\w)", re.IGNORECASE)
 
 
 class SwiftSageAgent:
@@ -36,7 +30,7 @@ class SwiftSageAgent:
         self.history = SwiftHistory(contexts)
         self.sage = sage
         self.switch = switch
-        self._exception = exception_pattern(switch.exception_phrases)
+        self.signals_exception = PhraseMatcher(switch.exception_phrases)
         self._critical = tuple(switch.critical_prefixes)
         self.task_id = ""
         self.buffer: deque[str] = deque()
@@ -53,9 +47,6 @@ class SwiftSageAgent:
         self._last_from_buffer = False
 
     # -- switch conditions -------------------------------------------------------------
-
-    def signals_exception(self, observation: str) -> bool:
-        return bool(self._exception.search(observation))
 
     def stuck(self) -> bool:
         window = self.switch.stuck_window

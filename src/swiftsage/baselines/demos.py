@@ -1,16 +1,14 @@
 """In-context examples for the baselines: whole oracle trajectories of the train split.
 
 Paper §4.2: "the complete trajectories of one or two training variations from the same
-task type". Only ``<store>/train/<task_id>.jsonl`` is read, so no dev or test variation
-can leak into a prompt. Per task type the shortest successful trajectories are used (ties:
-lowest variation); the first always, cut to ``max_steps`` when longer, and a second one
-only when both fit in ``max_steps``. With a :class:`SubgoalWriter` (ReAct, Reflexion) the
-turns carry the derived subgoal thoughts.
+task type". Per task type the shortest successful train trajectories
+(:mod:`swiftsage.data.demos`): the first always, cut to ``max_steps`` when longer, and a
+second one only when both fit in ``max_steps``. With a :class:`SubgoalWriter` (ReAct,
+Reflexion) the turns carry the derived subgoal thoughts.
 """
 
 from __future__ import annotations
 
-import logging
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,14 +17,9 @@ from typing import Any
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.templates import TemplateSet, prompt_name
 from swiftsage.baselines.turns import Turn, act_turn
-from swiftsage.data.trajectories import Trajectory, TrajectoryStore
+from swiftsage.data.demos import open_demo_store, shortest_successes
+from swiftsage.data.trajectories import Trajectory
 from swiftsage.env.records import StepRecord
-from swiftsage.errors import ConfigError
-from swiftsage.jsonl import read_lines
-
-log = logging.getLogger(__name__)
-
-DEMO_SPLIT = "train"
 
 
 @dataclass(frozen=True)
@@ -46,12 +39,7 @@ class TrajectoryDemos:
     """Demonstrations per task type, read lazily from a trajectory store."""
 
     def __init__(self, root: Path, cfg: Any, writer: SubgoalWriter | None = None) -> None:
-        self.store = TrajectoryStore(Path(root))
-        if cfg.count > 0 and not self.store.root.is_dir():
-            raise ConfigError(
-                f"no oracle trajectories at {self.store.root} for the demonstrations: run "
-                "`python run.py recipe=prepare` first, or set prompt.demos.count=0"
-            )
+        self.store = open_demo_store(root, cfg.count, "the demonstrations")
         self.cfg = cfg
         self.skip = tuple(p.lower() for p in cfg.skip_prefixes)
         self.writer = writer
@@ -63,18 +51,9 @@ class TrajectoryDemos:
         return self._cache[task_id]
 
     def _load(self, task_id: str) -> tuple[Demo, ...]:
-        if self.cfg.count <= 0:
-            return ()
-        shard = self.store.shard(DEMO_SPLIT, task_id)
-        if not shard.is_file():
-            log.warning("no train trajectories of task %s in %s: no demonstration", task_id, shard)
-            return ()
-        good = [Trajectory.from_dict(r) for r in read_lines(shard)]
-        good = [t for t in good if t.status == "success" and t.split == DEMO_SPLIT]
-        good.sort(key=lambda t: (len(t.steps), t.variation))
         demos: list[Demo] = []
         limit = self.cfg.max_steps
-        for trajectory in good[: self.cfg.count]:
+        for trajectory in shortest_successes(self.store, task_id, self.cfg.count):
             demo = self.render(trajectory)
             used = sum(d.actions for d in demos)
             if demos and limit is not None and used + demo.actions > limit:

@@ -9,11 +9,11 @@ the inventory, what is already focused on, and the recent failed actions.
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from swiftsage.env.records import StepRecord
+from swiftsage.phrases import PhraseMatcher
 
 # ScienceWorld's own wording (simulator output, not prompt text)
 _ROOM = re.compile(r"^\s*This\b[^.\n]*?\bis called the (.+?)\.")
@@ -104,16 +104,9 @@ class Memory:
     recent: tuple[HistoryLine, ...]  # for grounding (``ground_history``)
 
 
-def _failure_pattern(phrases: Sequence[str]) -> re.Pattern[str] | None:
-    if not phrases:
-        return None
-    alternatives = "|".join(re.escape(p) for p in sorted(phrases, key=len, reverse=True))
-    return re.compile(rf"(?<!\w)(?:{alternatives})(?!\w)", re.IGNORECASE)
-
-
 def build_memory(state: SageState, cfg: Any) -> Memory:
     """Derive the memory augmentation from ``state`` (``cfg``: the prompt's ``memory``)."""
-    failure = _failure_pattern(cfg.failure_phrases)
+    failed_action = PhraseMatcher(cfg.failure_phrases)
     ignore = {name.lower() for name in cfg.ignore_objects}
     lines: list[HistoryLine] = []
     seen: dict[str, tuple[str, ...]] = {}
@@ -139,7 +132,7 @@ def build_memory(state: SageState, cfg: Any) -> Memory:
         ):
             focused.append(step.action[len(_FOCUS_ACTION) :].strip())
         first_line = step.observation.strip().splitlines()[0] if step.observation.strip() else ""
-        if failure is not None and failure.search(first_line):
+        if failed_action(first_line):
             failed.append(line)
 
     current = parse_look(state.look).room
