@@ -175,63 +175,6 @@ def _encode(
     return torch.cat(chunks)
 
 
-def _keep_best(
-    best: torch.Tensor, best_tokens: torch.Tensor, scores: torch.Tensor, tokens: torch.Tensor
-) -> torch.Tensor:
-    """Merge new finished hypotheses into the best ones; updates ``best_tokens`` in place.
-
-    ``best``: (contexts, beams) scores, best first; ``best_tokens``: their token ids, padded
-    to ``max_new_tokens``; ``scores``/``tokens``: the candidates, ``-inf`` if not finished.
-    """
-    merged, kept = torch.cat([best, scores], dim=1).topk(best.shape[1], dim=1)
-    length = tokens.shape[-1]
-    merged_tokens = torch.cat([best_tokens[:, :, :length], tokens], dim=1)
-    best_tokens[:, :, :length] = merged_tokens.gather(1, kept[..., None].expand(-1, -1, length))
-    return merged
-
-
-def _collect(
-    generations: list[list[list[int]]],
-    contexts: torch.Tensor,
-    tokens: torch.Tensor,
-    eos_ids: torch.Tensor,
-) -> None:
-    """Store the finished generations of ``contexts``, each cut after its first EOS."""
-    is_eos = torch.isin(tokens, eos_ids)
-    lengths = torch.where(is_eos.any(-1), is_eos.int().argmax(-1) + 1, tokens.shape[-1])
-    for context, ranked, ranked_lengths in zip(
-        contexts.tolist(), tokens.tolist(), lengths.tolist(), strict=True
-    ):
-        generations[context] = [ids[:n] for ids, n in zip(ranked, ranked_lengths, strict=True)]
-
-
-def _encode(
-    model: PreTrainedModel, input_ids: torch.Tensor, attention_mask: torch.Tensor, batch: int
-) -> torch.Tensor:
-    """Encoder states for all contexts, computed ``batch`` contexts at a time."""
-    encoder = model.get_encoder()
-    chunks = []
-    for start in range(0, input_ids.shape[0], batch):
-        ids, mask = input_ids[start : start + batch], attention_mask[start : start + batch]
-        width = int(mask.sum(dim=1).max())  # no columns that are padding in every row
-        states = encoder(input_ids=ids[:, :width], attention_mask=mask[:, :width])
-        chunks.append(states.last_hidden_state)
-    if len(chunks) == 1:
-        return chunks[0]
-    padded = torch.zeros(
-        input_ids.shape[0],
-        input_ids.shape[1],
-        chunks[0].shape[-1],
-        dtype=chunks[0].dtype,
-        device=input_ids.device,
-    )
-    start = 0
-    for chunk in chunks:
-        padded[start : start + chunk.shape[0], : chunk.shape[1]] = chunk
-        start += chunk.shape[0]
-    return padded
-
-
 def _as_list(token_ids: int | list[int] | None) -> list[int]:
     if token_ids is None:
         raise ValueError("beam search needs the model's eos_token_id (its generation_config)")
