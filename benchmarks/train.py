@@ -234,7 +234,15 @@ def print_propose(figures: dict[str, float]) -> None:
             f"{theirs[0]:.1f} | {theirs[1]:.1f} | {theirs[0] / theirs[1]:.2f}x | "
             f"{figures[f'encoder_t{count}']:.1f} |"
         )
-    print("batched propose target: >= 3x contexts/s at batch 8 over batch 1")
+    print(
+        "batched propose target: >= 3x contexts/s at batch 8 over batch 1; ceiling while the "
+        "encoder's work per context stays (propose b1 / encoder): "
+        + ", ".join(
+            f"{figures[f'propose_b1_t{count}'] / figures[f'encoder_t{count}']:.2f}x "
+            f"({count} thread{'s' if count > 1 else ''})"
+            for count in sorted({1, os.cpu_count() or 1})
+        )
+    )
 
 
 def best_of(results: list[dict[str, Any]]) -> dict[str, Any]:
