@@ -10,7 +10,7 @@ export HF_HUB_OFFLINE ?= 1
 export LITELLM_LOCAL_MODEL_COST_MAP ?= True
 export TOKENIZERS_PARALLELISM ?= false
 
-.PHONY: help install quickstart test test-all lint bench clean
+.PHONY: help install quickstart test test-all lint bench bench-gpu clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
@@ -46,6 +46,9 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/evaluate.py
 	$(PY) benchmarks/sage.py
 	$(PY) benchmarks/baselines.py
+
+bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
+	$(PY) benchmarks/gpu.py
 
 clean:  ## remove caches (keeps artifacts/ and .venv)
 	rm -rf .pytest_cache .ruff_cache outputs

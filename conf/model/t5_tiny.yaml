@@ -11,6 +11,7 @@ backbone:
   num_heads: 4
   num_layers: 2
   num_decoder_layers: 2
+  feed_forward_proj: relu
   dropout_rate: 0.0        # dropout on the attention map dominates CPU step time
   seed: 0
 trainable: true

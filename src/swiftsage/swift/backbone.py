@@ -97,6 +97,7 @@ class ScratchT5:
     num_heads: int = 4
     num_layers: int = 2
     num_decoder_layers: int = 2
+    feed_forward_proj: str = "relu"  # flan-t5: "gated-gelu"
     dropout_rate: float = 0.0
     seed: int = 0
 
@@ -114,6 +115,7 @@ class ScratchT5:
             num_heads=self.num_heads,
             num_layers=self.num_layers,
             num_decoder_layers=self.num_decoder_layers,
+            feed_forward_proj=self.feed_forward_proj,
             dropout_rate=self.dropout_rate,
             pad_token_id=tokenizer.pad_token_id,
             eos_token_id=tokenizer.eos_token_id,
