@@ -1,4 +1,4 @@
-"""Evaluation speed of ``swift_only``: 1 vs 2 workers, Swift batching on vs off.
+"""Evaluation speed of ``swift_only``: 1 vs 2 workers, Swift waiting for all episodes or not.
 
     python benchmarks/evaluate.py [--episodes-per-task 4] [--steps 30]
 
@@ -30,8 +30,8 @@ from swiftsage.swift.training import train_swift
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
-def run(cfg, make_agent, policy, episodes, workers: int, batch: bool) -> RunSummary:
-    settings = replace(settings_from(cfg), batch_swift=batch)
+def run(cfg, make_agent, policy, episodes, workers: int, wait: bool) -> RunSummary:
+    settings = replace(settings_from(cfg), batch_swift=wait)
     with tempfile.TemporaryDirectory() as tmp, EnvPool(workers) as pool:
         warm = Evaluator(pool, make_agent, agent_name="warm", config_hash="w",
                          episode_log=EpisodeLog(Path(tmp) / "warm.jsonl"), settings=settings,
@@ -66,14 +66,14 @@ def main() -> None:
     print(f"{len(episodes)} swift_only episodes of up to {args.steps} steps (t5_tiny, CPU)\n")
 
     results = {}
-    for workers, batch in ((1, True), (2, True), (2, False), (4, True), (4, False)):
+    for workers, wait in ((1, True), (2, True), (2, False), (4, True), (4, False)):
         start = time.perf_counter()
-        summary = run(cfg, make_agent, policy, episodes, workers, batch)
+        summary = run(cfg, make_agent, policy, episodes, workers, wait)
         seconds = time.perf_counter() - start
-        results[(workers, batch)] = summary
+        results[(workers, wait)] = summary
         t = summary.timings
         print(
-            f"{workers} worker(s), batching {'on ' if batch else 'off'}: "
+            f"{workers} worker(s), {'waiting for all' if wait else 'steps as they come'}: "
             f"{60 * summary.finished / summary.seconds:6.1f} episodes/min  "
             f"{summary.steps / summary.seconds:6.1f} steps/s  ({seconds:.0f} s with start-up)"
         )
@@ -82,10 +82,10 @@ def main() -> None:
             f"{t['valid_actions']:.1f} s), Swift {t['swift']:.1f} s, agent {t['agent']:.2f} s"
         )
     speed = {key: s.steps / s.seconds for key, s in results.items()}
-    print(f"\n2 vs 1 workers (batching on): {speed[(2, True)] / speed[(1, True)]:.2f}x steps/s")
+    print(f"\n2 vs 1 workers (waiting): {speed[(2, True)] / speed[(1, True)]:.2f}x steps/s")
     for workers in (2, 4):
         ratio = speed[(workers, True)] / speed[(workers, False)]
-        print(f"batching on vs off ({workers} workers): {ratio:.2f}x steps/s")
+        print(f"waiting for all vs not ({workers} workers): {ratio:.2f}x steps/s")
     print("(the simulator runs in the workers in parallel, so its time can exceed the wall time)")
 
 

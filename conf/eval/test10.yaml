@@ -10,6 +10,7 @@ variations_per_task: 10
 step_limit: 300            # the paper's SwiftSage setting (its baselines used 100)
 simplifications: easy
 go_to_as_teleport: true    # Swift learnt door-based `go to X`; teleport when that is valid
-batch_swift: null          # one Swift pass for all running episodes; null: on a GPU only
-                           # (on a CPU, overlapping Swift with the simulators is faster)
+batch_swift: null          # wait for all running episodes' steps: one Swift pass for all;
+                           # false: one pass for the steps that came back; null: wait on a
+                           # GPU only (on a CPU, overlapping Swift with the simulators wins)
 swift_candidates: 5

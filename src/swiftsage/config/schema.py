@@ -87,7 +87,7 @@ class EvalConfig:
     step_limit: int = 300
     simplifications: str = "easy"
     go_to_as_teleport: bool = True
-    batch_swift: bool | None = None  # null: batch when Swift runs on a GPU
+    batch_swift: bool | None = None  # wait to batch all episodes; null: when Swift is on a GPU
     swift_candidates: int = 5
     plot: bool = True
 

@@ -170,7 +170,8 @@ class Evaluator:
         self.pool.submit(index, (episode.task_id, episode.variation), start_episode, spec)
 
     def _advance(self, running, summary, bar, scores) -> list[tuple[int, _Episode]]:
-        """Collect step results (all in flight when batching, so Swift sees them together)."""
+        """Collect step results: those that came back, or with ``batch_swift`` all in flight,
+        so that Swift sees every running episode's context in one pass."""
         finished = self.pool.gather()
         while self.settings.batch_swift and self.pool.busy():
             finished += self.pool.gather()
@@ -279,11 +280,8 @@ class Evaluator:
             return {}
         if self.policy is None:
             raise RuntimeError("an agent asked for Swift candidates but no policy is loaded")
-        k = self.settings.swift_candidates
-        if self.settings.batch_swift:
-            ranked = self.policy.propose(list(contexts.values()), k)
-            return dict(zip(contexts, ranked, strict=True))
-        return {i: self.policy.propose([c], k)[0] for i, c in contexts.items()}
+        ranked = self.policy.propose(list(contexts.values()), self.settings.swift_candidates)
+        return dict(zip(contexts, ranked, strict=True))
 
     def _finish(self, episode: _Episode, summary, bar, scores, *, error: str | None = None) -> None:
         scores_seen = [s.score for s in episode.steps]
