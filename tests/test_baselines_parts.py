@@ -12,13 +12,13 @@ from swiftsage.baselines.demos import TrajectoryDemos, demos_from_config
 from swiftsage.baselines.grounding import nearest_valid
 from swiftsage.baselines.parsing import parse_candidates, parse_step
 from swiftsage.baselines.subgoals import SubgoalWriter
-from swiftsage.baselines.templates import TemplateSet
 from swiftsage.baselines.turns import Turn, recent
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import EpisodeRecord, StepLog, TrialRecord
 from swiftsage.evaluate.results import summarize
 from swiftsage.jsonl import read_lines
+from swiftsage.templates import TemplateSet
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 DATA = Path(__file__).parent / "data"

@@ -11,10 +11,11 @@ from typing import Any
 
 from swiftsage.agents.base import EpisodeInfo, NoSwift
 from swiftsage.baselines.demos import TrajectoryDemos
-from swiftsage.baselines.templates import TemplateSet, prompt_name, require_prompt
+from swiftsage.baselines.templates import require_prompt
 from swiftsage.baselines.turns import TurnLog, recent
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
+from swiftsage.templates import TemplateSet, prompt_name
 
 
 def tidy(text: str) -> str:

@@ -20,9 +20,9 @@ from swiftsage.baselines.config import ReActPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.grounding import nearest_valid
 from swiftsage.baselines.parsing import Step, parse_step
-from swiftsage.baselines.templates import Message
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
+from swiftsage.templates import Message
 
 
 class ReActAgent(PromptedAgent):

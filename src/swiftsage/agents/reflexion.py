@@ -15,11 +15,11 @@ from typing import Any
 from swiftsage.agents.base import Retry
 from swiftsage.agents.react import ReActAgent
 from swiftsage.baselines.demos import TrajectoryDemos
-from swiftsage.baselines.templates import Message
 from swiftsage.baselines.turns import recent
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
+from swiftsage.templates import Message
 
 
 class ReflexionAgent(ReActAgent):

@@ -15,11 +15,11 @@ from pathlib import Path
 from typing import Any
 
 from swiftsage.baselines.subgoals import SubgoalWriter
-from swiftsage.baselines.templates import TemplateSet, prompt_name
 from swiftsage.baselines.turns import Turn, act_turn
-from swiftsage.data.demos import open_demo_store, shortest_successes
+from swiftsage.data.demos import TaskDemos
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.env.records import StepRecord
+from swiftsage.templates import TemplateSet, prompt_name
 
 
 @dataclass(frozen=True)
@@ -35,25 +35,19 @@ class Demo:
         return sum(1 for t in self.turns if not t.thought)
 
 
-class TrajectoryDemos:
-    """Demonstrations per task type, read lazily from a trajectory store."""
+class TrajectoryDemos(TaskDemos[Demo]):
+    """The baselines' demonstrations per task type, read lazily from a trajectory store."""
 
     def __init__(self, root: Path, cfg: Any, writer: SubgoalWriter | None = None) -> None:
-        self.store = open_demo_store(root, cfg.count, "the demonstrations")
+        super().__init__(root, cfg.count)
         self.cfg = cfg
         self.skip = tuple(p.lower() for p in cfg.skip_prefixes)
         self.writer = writer
-        self._cache: dict[str, tuple[Demo, ...]] = {}
 
-    def for_task(self, task_id: str) -> tuple[Demo, ...]:
-        if task_id not in self._cache:
-            self._cache[task_id] = self._load(task_id)
-        return self._cache[task_id]
-
-    def _load(self, task_id: str) -> tuple[Demo, ...]:
+    def build(self, trajectories: list[Trajectory]) -> tuple[Demo, ...]:
         demos: list[Demo] = []
         limit = self.cfg.max_steps
-        for trajectory in shortest_successes(self.store, task_id, self.cfg.count):
+        for trajectory in trajectories:
             demo = self.render(trajectory)
             used = sum(d.actions for d in demos)
             if demos and limit is not None and used + demo.actions > limit:

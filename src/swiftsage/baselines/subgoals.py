@@ -21,8 +21,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from swiftsage.baselines.templates import TemplateSet
 from swiftsage.env.records import StepRecord
+from swiftsage.templates import TemplateSet
 
 _SLOT = re.compile(r"\{(\d+)\}")
 

@@ -8,7 +8,9 @@ no dev or test variation can leak into a prompt.
 from __future__ import annotations
 
 import logging
+from abc import ABC, abstractmethod
 from pathlib import Path
+from typing import Generic, TypeVar
 
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
 from swiftsage.errors import ConfigError
@@ -17,6 +19,7 @@ from swiftsage.jsonl import read_lines
 log = logging.getLogger(__name__)
 
 DEMO_SPLIT = "train"
+DemoT = TypeVar("DemoT")
 
 
 def open_demo_store(root: Path, count: int, purpose: str) -> TrajectoryStore:
@@ -43,3 +46,28 @@ def shortest_successes(store: TrajectoryStore, task_id: str, count: int) -> list
     good = [t for t in trajectories if t.status == "success" and t.split == DEMO_SPLIT]
     good.sort(key=lambda t: (len(t.steps), t.variation))
     return good[:count]
+
+
+class TaskDemos(ABC, Generic[DemoT]):
+    """Demonstrations per task type, picked from the store once per task and kept.
+
+    Subclasses make demonstrations of the chosen trajectories (:meth:`build`); ``purpose``
+    names them in the error about a missing store.
+    """
+
+    purpose = "the demonstrations"
+
+    def __init__(self, root: Path, count: int) -> None:
+        self.store = open_demo_store(root, count, self.purpose)
+        self.count = count
+        self._cache: dict[str, tuple[DemoT, ...]] = {}
+
+    def for_task(self, task_id: str) -> tuple[DemoT, ...]:
+        if task_id not in self._cache:
+            picked = self.build(shortest_successes(self.store, task_id, self.count))
+            self._cache[task_id] = picked
+        return self._cache[task_id]
+
+    @abstractmethod
+    def build(self, trajectories: list[Trajectory]) -> tuple[DemoT, ...]:
+        """The demonstrations made of ``trajectories`` (shortest first)."""

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from swiftsage.data.demos import open_demo_store, shortest_successes
+from swiftsage.data.demos import TaskDemos
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.sage.actions import ActionTable
 
@@ -25,24 +25,19 @@ class Demo:
     truncated: bool
 
 
-class DemoBank:
-    """Demonstrations per task type, read lazily from a trajectory store."""
+class DemoBank(TaskDemos[Demo]):
+    """Sage's demonstrations per task type, read lazily from a trajectory store."""
+
+    purpose = "the Sage demonstrations"
 
     def __init__(self, root: Path, table: ActionTable, cfg: Any) -> None:
-        self.store = open_demo_store(root, cfg.count, "the Sage demonstrations")
+        super().__init__(root, cfg.count)
         self.table = table
-        self.count = cfg.count
         self.max_actions = cfg.max_actions
         self.skip_prefixes = tuple(p.lower() for p in cfg.skip_prefixes)
-        self._cache: dict[str, tuple[Demo, ...]] = {}
 
-    def for_task(self, task_id: str) -> tuple[Demo, ...]:
-        if task_id not in self._cache:
-            self._cache[task_id] = self._load(task_id)
-        return self._cache[task_id]
-
-    def _load(self, task_id: str) -> tuple[Demo, ...]:
-        return tuple(map(self.render, shortest_successes(self.store, task_id, self.count)))
+    def build(self, trajectories: list[Trajectory]) -> tuple[Demo, ...]:
+        return tuple(map(self.render, trajectories))
 
     def render(self, trajectory: Trajectory) -> Demo:
         """``trajectory`` in formal style, cut to ``max_actions``."""

@@ -68,7 +68,9 @@ def beam_search(
     Uses the model's ``decoder_start_token_id``, ``eos_token_id`` and ``length_penalty``;
     a generation ends with its end-of-sequence token unless it reached ``max_new_tokens``.
     ``encoder_batch_size`` contexts are encoded at a time (default: all); on a CPU,
-    encoding one at a time avoids computing attention over the padding.
+    encoding one at a time avoids computing attention over the padding. ``model`` is
+    switched to :func:`grouped_cross_attention`, which is plain SDPA wherever queries and
+    keys have as many rows, so training and ``generate`` are unaffected.
     """
     if model.config._attn_implementation != GROUPED_ATTENTION:
         model.set_attn_implementation(GROUPED_ATTENTION)
