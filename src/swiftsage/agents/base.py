@@ -8,7 +8,9 @@ return a Swift context), ranks the contexts of all running episodes in one batch
 An agent that plays an episode several times (Reflexion) also has ``retry(score)``: the
 evaluator calls it when a trial ends, with the trial's score; a :class:`Retry` asks for
 another trial (the episode is loaded afresh and ``reset`` called again on the same agent),
-``None`` ends the episode. Agents without ``retry`` play one trial.
+``None`` ends the episode. Agents without ``retry`` play one trial. An agent may also end
+its episode (or trial) itself with a :class:`Decision` whose ``end_episode`` gives the
+reason, e.g. a stop rule of the released code.
 """
 
 from __future__ import annotations
@@ -33,12 +35,17 @@ class EpisodeInfo:
 
 @dataclass(frozen=True)
 class Decision:
-    """An agent's action, which module chose it, and the LLM calls that went into it."""
+    """An agent's action, which module chose it, and the LLM calls that went into it.
+
+    ``end_episode`` (a reason) ends the episode instead of stepping: ``action`` is then not
+    executed, and the calls and info are recorded on the trial or episode.
+    """
 
     action: str
     module: str
     llm_calls: tuple[dict[str, Any], ...] = ()
     info: dict[str, Any] = field(default_factory=dict)
+    end_episode: str | None = None
 
 
 @dataclass(frozen=True)

@@ -29,10 +29,28 @@ class StepLog:
     module: str
     llm_calls: tuple[dict[str, Any], ...] = ()
     info: dict[str, Any] = field(default_factory=dict)
+    candidates: tuple[str, ...] = ()  # Swift's ranked candidates the agent chose from
 
     @property
     def tokens(self) -> int:
         return call_tokens(self.llm_calls)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready; a step without Swift candidates keeps the original layout."""
+        data = asdict(self)
+        if not self.candidates:
+            del data["candidates"]
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> StepLog:
+        return cls(
+            **{
+                **data,
+                "llm_calls": tuple(data.get("llm_calls", ())),
+                "candidates": tuple(data.get("candidates", ())),
+            }
+        )
 
 
 @dataclass(frozen=True)
@@ -69,6 +87,7 @@ class EpisodeRecord:
     # one entry per trial for agents that replay the episode (``steps`` holds every trial's
     # steps in order; ``score`` is the best trial's, the paper's Reflexion convention)
     trials: tuple[TrialRecord, ...] = ()
+    end_reason: str | None = None  # the agent's own reason for ending the episode, if any
 
     @property
     def key(self) -> EpisodeKey:
@@ -89,16 +108,16 @@ class EpisodeRecord:
 
     def to_dict(self) -> dict[str, Any]:
         data = asdict(self)
-        data["steps"] = [asdict(step) for step in self.steps]
+        data["steps"] = [step.to_dict() for step in self.steps]
         if not self.trials:  # agents that play one trial keep the original layout
             del data["trials"]
+        if self.end_reason is None:
+            del data["end_reason"]
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> EpisodeRecord:
-        steps = tuple(
-            StepLog(**{**s, "llm_calls": tuple(s.get("llm_calls", ()))}) for s in data["steps"]
-        )
+        steps = tuple(StepLog.from_dict(s) for s in data["steps"])
         trials = tuple(
             TrialRecord(**{**t, "llm_calls": tuple(t.get("llm_calls", ()))})
             for t in data.get("trials", ())

@@ -84,6 +84,8 @@ class _Episode:
     started: float = field(default_factory=time.perf_counter)
     trials: list[TrialRecord] = field(default_factory=list)  # finished trials (retrying agents)
     trial_start: int = 0  # index in ``steps`` where the current trial began
+    candidates: tuple[str, ...] = ()  # Swift's ranked candidates for the pending decision
+    end_reason: str | None = None  # why the agent ended the current trial, if it did
 
 
 class Evaluator:
@@ -207,17 +209,21 @@ class Evaluator:
             if not view.done and trial_steps < self.settings.step_limit:
                 ready.append((index, episode))
                 continue
-            try:
-                if self._next_trial(index, episode):
-                    continue
-                self._finish(episode, summary, bar, scores)
-            except BudgetExceeded as err:
-                summary.stopped = str(err)
-                log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
-            except Exception:
-                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
-            del running[index]
+            self._end_trial(index, episode, running, summary, bar, scores)
         return ready
+
+    def _end_trial(self, index: int, episode: _Episode, running, summary, bar, scores) -> None:
+        """The trial is over: start the agent's next trial, or finish the episode."""
+        try:
+            if self._next_trial(index, episode):
+                return
+            self._finish(episode, summary, bar, scores)
+        except BudgetExceeded as err:
+            summary.stopped = str(err)
+            log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+        except Exception:
+            self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
+        del running[index]
 
     def _next_trial(self, index: int, episode: _Episode) -> bool:
         """Close a retrying agent's trial; reload the episode when it asks for another."""
@@ -228,10 +234,12 @@ class Evaluator:
         score = final_score([s.score for s in steps])
         again = retry(score)
         calls, info = (again.llm_calls, dict(again.info)) if again else ((), {})
+        if episode.end_reason is not None:
+            info["end_episode"] = episode.end_reason
         episode.trials.append(TrialRecord(score, len(steps), tuple(calls), info))
         if again is None:
             return False
-        episode.trial_start, episode.view = len(episode.steps), None
+        episode.trial_start, episode.view, episode.end_reason = len(episode.steps), None, None
         self._load(index, episode)
         return True
 
@@ -265,6 +273,11 @@ class Evaluator:
                 continue
             summary.timings["agent"] += time.perf_counter() - start
             episode.decision = decision
+            episode.candidates = tuple(candidates.get(index, ()))
+            if decision.end_episode is not None:
+                episode.end_reason = decision.end_episode
+                self._end_trial(index, episode, running, summary, bar, scores)
+                continue
             episode.executed = (
                 ground_go_to(decision.action, episode.view)
                 if self.settings.go_to_as_teleport
@@ -297,6 +310,7 @@ class Evaluator:
             error=error,
             seconds=time.perf_counter() - episode.started,
             trials=tuple(episode.trials),
+            end_reason=None if episode.trials else episode.end_reason,
         )
         self.log.append(record)
         if error:
@@ -333,4 +347,5 @@ def _step_log(episode: _Episode, view: EnvView) -> StepLog:
         module=decision.module,
         llm_calls=tuple(decision.llm_calls),
         info=dict(decision.info),
+        candidates=episode.candidates,
     )

@@ -1,0 +1,50 @@
+"""What the runner records of a decision: Swift's candidates, and an agent ending its episode."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.env import EnvPool
+from swiftsage.evaluate.episode import EnvView
+from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.runner import EvalSettings, Evaluator
+
+
+class RankedProposer:
+    """Ranks every context the same way (a real policy is not needed for the runner)."""
+
+    def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
+        return [["look around", "inventory"] for _ in contexts]
+
+
+class LookTwiceThenStop:
+    needs_valid_actions = False
+    needs_gold_path = False
+
+    def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
+        self.steps = 0
+
+    def observe(self, view: EnvView) -> str | None:
+        return "context"
+
+    def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
+        self.steps += 1
+        if self.steps > 2:
+            return Decision("", "swift", end_episode="two looks are enough")
+        return Decision(candidates[0], "swift")
+
+
+def test_candidates_are_recorded_and_an_agent_can_end_its_episode(tmp_path):
+    log = EpisodeLog(tmp_path / "episodes.jsonl")
+    with EnvPool(1) as pool:
+        summary = Evaluator(
+            pool, LookTwiceThenStop, agent_name="looker", config_hash="h", episode_log=log,
+            settings=EvalSettings(), policy=RankedProposer(), progress=False,
+        ).run([("4-2", 0)])  # fmt: skip
+    assert summary.finished == 1
+    (record,) = list(EpisodeLog(tmp_path / "episodes.jsonl"))
+    assert record.end_reason == "two looks are enough"
+    assert [s.action for s in record.steps] == ["look around", "look around"]
+    assert all(s.candidates == ("look around", "inventory") for s in record.steps)
+    assert EpisodeLog(tmp_path / "episodes.jsonl").finished()[record.key] == record
