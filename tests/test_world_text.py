@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from swiftsage.env.world import current_room, drop_option_letters, focus_targets
+from swiftsage.rules.world import current_room, drop_option_letters, focus_targets
 
 
 def test_current_room_reads_the_first_sentence_only() -> None:
