@@ -52,6 +52,7 @@ class ParsedAction:
     action: str
     formal: str
     line: str
+    observation: str | None = None  # the observation the LLM expects, where it wrote one
 
 
 @dataclass(frozen=True)

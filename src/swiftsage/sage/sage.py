@@ -45,6 +45,11 @@ class Grounding:
         return [p.action for p in self.parsed]
 
     @property
+    def observations(self) -> list[str | None]:
+        """The observation the LLM expects of each buffered action (``None``: not given)."""
+        return [p.observation for p in self.parsed]
+
+    @property
     def reprompted(self) -> bool:
         return len(self.usage) > 1
 
