@@ -1,9 +1,18 @@
 # SwiftSage (paper §3.4): Swift acts, Sage (llm/, prompt/) takes over by the switch/ rules.
+# switch=paper runs the paper's description; switch=original the released code's loop, with
+# the stop rules below and the fallback_ranker part (README "The released code's SwiftSage").
 name: swiftsage
 paper_row: swiftsage_gpt4
 uses_swift: true
 uses_llm: true
+parts: [sage, fallback_ranker]   # fallback_ranker: built only for switch=original
+stop:                     # the released loop's caps (switch=original; ORIGINAL_CODE.md B14, A2.4)
+  min_entries: 100        # stop once this many rewards (the placeholder counts; null: never) …
+  zero_reward_window: 30  # … end with this many zero rewards
+  max_steps: 600          # recorded steps (2 × the released 300-move limit)
+  max_idle_iterations: 50 # ours: iterations in a row that send nothing to the simulator
 build:
-  _target_: swiftsage.agents.swiftsage.SwiftSageAgent
+  _target_: swiftsage.agents.swiftsage.build_swiftsage
   _partial_: true
   switch: ${switch}
+  stop: ${agent.stop}

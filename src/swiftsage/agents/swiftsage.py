@@ -122,3 +122,19 @@ class SwiftSageAgent:
     def _pop(self, view: EnvView) -> Decision:
         self._last_from_buffer = True
         return Decision(ground_go_to(self.buffer.popleft(), view), "sage")
+
+
+def build_swiftsage(
+    contexts: ContextFn,
+    sage: Any,
+    switch: Any,
+    stop: Any = None,
+    fallback_ranker: Any = None,
+) -> Any:
+    """The paper's SwiftSage, or with ``switch.policy=original`` the released code's
+    (:class:`~swiftsage.agents.released.ReleasedSwiftSage`, with ``agent.stop``)."""
+    if switch.policy == "original":
+        from swiftsage.agents.released import ReleasedSwiftSage
+
+        return ReleasedSwiftSage(contexts, sage, switch, stop, fallback_ranker)
+    return SwiftSageAgent(contexts, sage, switch)

@@ -106,8 +106,14 @@ class V4Formatter:
         """The input for choosing step ``len(prefix)`` (needs at least one executed step)."""
         if not prefix:
             raise ValueError("the v4 format needs at least one executed step")
-        entries = history(prefix)
-        text = f"{task} </s> Time: {len(prefix)}; Score: {percent(entries[-1].score)}; </s> "
+        return self.render(task, len(prefix), history(prefix), look, inventory,
+                           visited_rooms(prefix, look))  # fmt: skip
+
+    def render(self, task: str, time: int, entries: Sequence[HistoryEntry], look: str,
+               inventory: str, places: Sequence[str]) -> str:  # fmt: skip
+        """The input from a history already built (e.g. cleaned the released way): each
+        entry printed with its own reward, the score of the last entry."""
+        text = f"{task} </s> Time: {time}; Score: {percent(entries[-1].score)}; </s> "
         text += "Action history: </s>"
         for label, entry in zip(range(self.k, 0, -1), entries[-self.k :], strict=False):
             text += (
@@ -115,7 +121,6 @@ class V4Formatter:
                 f"--> {entry.observation} | "
             )
         text += f" </s> Current environment: {look} </s> Current inventory: {inventory} </s> "
-        places = visited_rooms(prefix, look)
         if places:
             text += f"Visited rooms: {', '.join(places)} </s> "
         text += " What action should you do next? </s> "

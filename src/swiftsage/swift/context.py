@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from omegaconf import DictConfig
 
-from swiftsage.data.formats import ExecutedStep, Formatter, make_formatter
+from swiftsage.data.formats import ExecutedStep, Formatter, V4Formatter, make_formatter
 from swiftsage.data.selection import StepFilter
+from swiftsage.errors import ConfigError
 
 
 @dataclass(frozen=True)
@@ -60,3 +62,14 @@ class ContextBuilder:
                 "asking Swift"
             )
         return self.formatter.context(task, kept, look, inventory)
+
+    def render(self, task: str, time: int, entries: Sequence[Any], look: str, inventory: str,
+               places: Sequence[str]) -> str:  # fmt: skip
+        """The context from a history the caller built (the released code's cleaned one,
+        ORIGINAL_CODE.md B5): no step filter; only the v4 format can write it."""
+        if not isinstance(self.formatter, V4Formatter):
+            raise ConfigError(
+                f"switch=original writes Swift's input in the v4 format; data.format is "
+                f"{type(self.formatter).__name__} (use data.format=v4)"
+            )
+        return self.formatter.render(task, time, entries, look, inventory, places)

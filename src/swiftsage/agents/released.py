@@ -1,0 +1,414 @@
+"""SwiftSage as the released code runs it (``switch=original``; ORIGINAL_CODE.md A4, B, C8, D).
+
+The released loop has iterations that send nothing to the simulator (Sage calls, vetoed
+focuses, buffer entries removed unused) and buffer trials that it sends but does not record
+[Q-25]. Here the loop is a generator, :meth:`ReleasedSwiftSage._iterations`, that yields
+what the evaluator must do next: rank a Swift input, or execute one action. ``observe`` and
+``act`` drive it, so every action the simulator receives is one ``act``; a blind buffer
+trial is such a step, flagged ``buffer_event: blind``, and when its observation is a failure
+it stays out of the agent's own history, as in the released code. The rules themselves are
+the pure functions of :mod:`swiftsage.rules`; the thresholds are ``switch.original`` and the
+stop rules ``agent.stop``.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Callable, Generator, Sequence
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.agents.swift_only import is_valid
+from swiftsage.data.formats import visited_rooms
+from swiftsage.env.records import StepRecord
+from swiftsage.errors import ConfigError
+from swiftsage.evaluate.episode import EnvView
+from swiftsage.rules import buffer as buf
+from swiftsage.rules.history import HistoryEntry, clean_history
+from swiftsage.rules.repair import try_to_replace
+from swiftsage.rules.switching import (
+    FOCUS,
+    Arbitration,
+    History,
+    arbitrate,
+    force_flags,
+    gate_focus,
+    is_failure,
+    required_focuses,
+    stagnated,
+    waits_again,
+)  # fmt: skip
+from swiftsage.rules.valid import filter_valid_actions
+from swiftsage.rules.world import current_room, focus_targets
+from swiftsage.sage.memory import SageState
+
+
+@dataclass(frozen=True)
+class StopRules:
+    """The released loop's caps (``agent.stop``; B14, A2.4)."""
+
+    min_entries: int | None = 100  # stop when this many rewards (placeholder included) …
+    zero_reward_window: int = 30  # … end with this many zero rewards; null min_entries: off
+    max_steps: int | None = 600  # recorded steps (2 × the released step limit)
+    max_idle_iterations: int = 50  # our guard: iterations in a row that reach no simulator
+
+    def __post_init__(self) -> None:
+        for name in ("min_entries", "max_steps"):
+            value = getattr(self, name)
+            if value is not None and value < 1:
+                raise ConfigError(f"agent.stop.{name} must be >= 1 or null, got {value}")
+        if self.zero_reward_window < 1 or self.max_idle_iterations < 1:
+            raise ConfigError("agent.stop.zero_reward_window and max_idle_iterations must be >= 1")
+
+
+def in_v(listed: Sequence[str], view: EnvView) -> Callable[[str], bool]:
+    """The released code's "∈ V": the filtered list, through the project's validity test."""
+    members, filtered = set(listed), replace(view, valid_actions=tuple(listed))
+    return lambda action: action in members or is_valid(action, filtered)
+
+
+@dataclass
+class _Swift:
+    context: str
+
+
+@dataclass
+class _Send:
+    decision: Decision
+
+
+@dataclass
+class _Episode:
+    """The released code's per-episode state (A4.6)."""
+
+    task_id: str
+    task: str
+    targets: list[str]
+    focuses_needed: int
+    entries: list[HistoryEntry] = field(default_factory=list)  # placeholder first
+    records: list[StepRecord] = field(default_factory=list)  # the recorded steps
+    looks: list[str] = field(default_factory=list)  # one per iteration
+    room_looks: dict[str, str] = field(default_factory=dict)
+    buffer: list[str] = field(default_factory=list)
+    guesses: list[str | None] = field(default_factory=list)
+    failed_counts: defaultdict[str, int] = field(default_factory=lambda: defaultdict(int))
+    failed_messages: list[str] = field(default_factory=list)
+    sage_steps: list[int] = field(default_factory=lambda: [-1])
+    consecutive_sage: int = 0
+    useful_focus: list[str] = field(default_factory=list)
+    idle: int = 0  # iterations since the last recorded step (no_action_done)
+    sage_focused: bool = False
+    swift_focus_attempts: int = 0
+
+    @property
+    def step(self) -> int:
+        return len(self.records)
+
+    @property
+    def focus_done(self) -> bool:
+        return len(self.useful_focus) >= self.focuses_needed
+
+
+class ReleasedSwiftSage:
+    needs_valid_actions = True
+    needs_gold_path = False
+
+    def __init__(self, contexts: Any, sage: Any, switch: Any, stop: Any = None,
+                 fallback_ranker: Any = None) -> None:  # fmt: skip
+        if switch.original is None:
+            raise ConfigError("the released SwiftSage needs switch=original (switch.original)")
+        self.contexts = contexts
+        self.sage = sage
+        self.rules = switch.original
+        self.stop = StopRules(**dict(stop or {}))
+        self.ranker = fallback_ranker
+        self._pending: _Swift | _Send | None = None
+        self._calls: list[dict[str, Any]] = []
+        self._info: dict[str, Any] = {}
+
+    # -- the evaluator's protocol ------------------------------------------------------------
+
+    def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
+        task = episode.task_description
+        targets = focus_targets(task)
+        counts = dict(self.rules.focus_target_counts)
+        self.state = _Episode(episode.task.task_id, task, targets,
+                              required_focuses(counts, episode.task.task_id, task))  # fmt: skip
+        self.state.entries.append(
+            HistoryEntry("look around", "N/A", 0.0, 0.0, current_room(view.look))
+        )
+        self.view = view
+        self._loop = self._iterations()
+        self._pending = None
+
+    def observe(self, view: EnvView) -> str | None:
+        self.view = view
+        request = next(self._loop) if self._pending is None else self._loop.send(view)
+        self._pending = request
+        return request.context if isinstance(request, _Swift) else None
+
+    def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
+        request = self._pending
+        beams = list(candidates or ())
+        while isinstance(request, _Swift):  # again without a step between: the same input
+            request = self._loop.send(beams)
+        self._pending = request
+        return request.decision
+
+    # -- the released loop ---------------------------------------------------------------------
+
+    def _valid_list(self) -> list[str]:
+        return filter_valid_actions(self.view.valid_actions or (), self.state.task_id,
+                                    self.state.task, self.rules.valid_filter)  # fmt: skip
+
+    def _decision(self, action: str, module: str, **info: Any) -> Decision:
+        merged = {**self._info, **info}
+        calls, self._calls, self._info = tuple(self._calls), [], {}
+        return Decision(action, module, calls, merged)
+
+    def _end(self, reason: str) -> _Send:
+        return _Send(replace(self._decision("", "swift"), end_episode=reason))
+
+    def _iterations(self) -> Generator[_Swift | _Send, Any, None]:
+        s, rules = self.state, self.rules
+        while True:
+            s.idle += 1
+            if s.idle > self.stop.max_idle_iterations:
+                yield self._end("idle")
+                return
+            listed = self._valid_list()
+            valid = in_v(listed, self.view)
+            room = current_room(self.view.look)
+            s.room_looks[room or ""] = self.view.look
+            s.looks.append(self.view.look)
+            action, executed, module = None, False, "swift"
+            if rules.double_wait and waits_again(s.step, [e.action for e in s.entries], s.looks):
+                action, module = "wait", "swift"
+                self._info["double_wait"] = True
+            if action is None and s.buffer:
+                found = yield from self._run_buffer(valid, listed, room)
+                if found is not None:
+                    action, executed, module = found, self._buffer_executed, "sage"
+            if action is None:
+                action = yield from self._swift_path(valid, listed)
+                if action is None:
+                    continue
+            gate = gate_focus(action, s.focus_done, s.consecutive_sage > 0, s.sage_focused,
+                              s.swift_focus_attempts, s.targets, rules)  # fmt: skip
+            s.sage_focused, s.swift_focus_attempts = gate.sage_focused, gate.swift_attempts
+            if not gate.allowed:
+                self._info.setdefault("focus_skipped", []).append(action)
+                continue
+            view = self.view if executed else (yield _Send(self._decision(action, module)))
+            self._record(action, view, room)
+            rewards = [e.reward for e in s.entries]
+            if stagnated(rewards, self.stop.min_entries, self.stop.zero_reward_window):
+                yield self._end("stagnation")
+                return
+            if self.stop.max_steps is not None and s.step >= self.stop.max_steps:
+                yield self._end("max_steps")
+                return
+
+    def _record(self, action: str, view: EnvView, room: str | None) -> None:
+        """B12.3–B13: append the step (issued in ``room``), note a failure, count focuses."""
+        s = self.state
+        s.idle = 0
+        last_score = s.entries[-1].score
+        score = view.score / 100
+        s.entries.append(HistoryEntry(action, view.observation, score, score - last_score, room))
+        s.records.append(view.step or StepRecord(action, view.observation, 0, view.score,
+                                                 view.done, view.moves, "", "", ""))  # fmt: skip
+        if self._failed(view.observation):
+            s.failed_messages.append(f"(in {room}) [{action}] --> {view.observation}")
+        if score - last_score > 0 and action.startswith(FOCUS):
+            s.useful_focus.append(action)
+
+    def _failed(self, observation: str) -> bool:
+        return is_failure(observation, self.rules.failure_exact, self.rules.failure_substrings)
+
+    # -- Swift, arbitration, Sage (B5–B10) ---------------------------------------------------
+
+    def _swift_input(self) -> str:
+        s = self.state
+        cleaned = clean_history(s.entries)
+        if self.rules.rewritten_history:  # [Q-6] the rewrite stays in the lists
+            s.entries = list(cleaned.entries)
+        entries = cleaned.kept_entries if self.rules.clean_history_for_swift else cleaned.entries
+        places = visited_rooms([StepRecord("(start)", "", 0, 0, False, 0, "", "", ""),
+                                *s.records], self.view.look)  # fmt: skip
+        return self.contexts.render(s.task, s.step + 1, entries, self.view.look,
+                                    self.view.inventory, places)  # fmt: skip
+
+    def _swift_path(self, valid: Any, listed: list[str]) -> Generator[_Swift, Any, str | None]:
+        s, rules = self.state, self.rules
+        beams = yield _Swift(self._swift_input())
+        self._info["candidates_valid"] = [valid(b) for b in beams]
+        forcing = force_flags(s.idle, len(s.failed_messages), s.sage_focused,
+                              s.swift_focus_attempts, s.consecutive_sage, rules)  # fmt: skip
+        history = History(s.step, s.sage_steps[-1], [e.action for e in s.entries],
+                          [e.reward for e in s.entries])  # fmt: skip
+        choice = arbitrate(beams, history, s.focus_done, valid, self.view.look,
+                           self.view.inventory, forcing, rules)  # fmt: skip
+        if choice.source == "sage":
+            if self._call_sage(choice, beams, valid, listed):
+                return None
+            action = self._fallback(beams, valid, listed)
+            self._info["sbert_fallback"] = action
+        else:
+            action = choice.action
+            if choice.source == "fallback":
+                self._info["switch_reason"] = choice.reason
+        s.consecutive_sage = 0
+        if action is not None and not valid(action) and rules.invalid_swift_becomes_wait:
+            self._info["became_wait"] = action
+            s.buffer.append("wait")  # [Q-12]
+            s.guesses.append("wait")
+            return None
+        return action
+
+    def _call_sage(self, choice: Arbitration, beams: Sequence[str], valid: Any,
+                   listed: list[str]) -> bool:  # fmt: skip
+        """B10.1 / C8: install Sage's buffer (``True``), or pick the SBERT fallback."""
+        s = self.state
+        steps = tuple(s.records)
+        if self.rules.rewritten_history:  # [Q-6] Sage reads the rewritten history too
+            pairs = zip(s.records, s.entries[1:], strict=True)
+            steps = tuple(replace(r, action=e.action, observation=e.observation) for r, e in pairs)
+        state = SageState(
+            s.task_id, s.task, steps, self.view.look, self.view.inventory,
+            locations=tuple(e.location for e in s.entries[1:]),
+            room_looks=tuple((r, look) for r, look in s.room_looks.items() if r),
+            failed_messages=tuple(s.failed_messages), swift_hint=choice.action,
+            focused=tuple(s.useful_focus),
+        )  # fmt: skip
+        plan = self.sage.plan(state)
+        grounding = self.sage.ground(state, plan)
+        self._calls += [plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage)]
+        self._info.update(
+            sage_call=True, switch_reason=choice.reason, reason=choice.reason, plan=plan.text,
+            buffer_actions=list(grounding.actions), buffer=len(grounding.actions),
+            dropped=len(grounding.dropped),
+            sage_calls=self._info.get("sage_calls", 0) + 1,
+        )  # fmt: skip
+        if grounding.actions:
+            s.buffer = list(grounding.actions)
+            s.guesses = list(grounding.observations)
+            s.failed_messages, s.failed_counts = [], defaultdict(int)
+            s.sage_steps.append(s.step)
+            s.consecutive_sage += 1
+            return True
+        return False
+
+    def _fallback(self, beams: Sequence[str], valid: Any, listed: list[str]) -> str | None:
+        """C8: the valid action most similar to the repaired first beam."""
+        if not beams or not listed:
+            return None
+        if self.ranker is None:
+            raise ConfigError(
+                "switch.original needs a fallback model (agent.parts: fallback_ranker)"
+            )
+        query = try_to_replace(beams[0], valid, self.view.look, self.view.inventory)
+        return self.ranker.rank([query], listed)[0].action
+
+    # -- the buffer (D) ------------------------------------------------------------------------
+
+    def _run_buffer(self, valid: Any, listed: list[str],
+                    room: str | None) -> Generator[_Send, Any, str | None]:  # fmt: skip
+        """D1–D12: at most two entries; the action to take, or ``None`` (buffer spent)."""
+        s, rules = self.state, self.rules
+        self._buffer_executed = False
+        removed: list[int] = []
+        position = 0
+        for index, entry in enumerate(list(s.buffer)):
+            if buf.stops_before(
+                position, entry, rules.buffer_tries_per_step, rules.focus_only_at_head
+            ):
+                self._info["buffer_dropped"] = self._info.get("buffer_dropped", []) + [
+                    a for i, a in enumerate(s.buffer) if i not in removed
+                ]
+                s.buffer, s.guesses = [], []
+                return None
+            position += 1
+            if (entry.startswith(FOCUS) and s.focus_done) or buf.examines_a_room(entry):
+                removed.append(index)
+                continue
+            action = try_to_replace(entry, valid, self.view.look, self.view.inventory)
+            if s.failed_counts[action] >= rules.max_action_failures:
+                removed.append(index)
+                continue
+            if valid(action):
+                return self._take(
+                    index, removed, entry, action, "ran" if action == entry else "repaired"
+                )
+            guess = s.guesses[index] if index < len(s.guesses) else None
+            formal = self.sage.table.to_formal
+            guessed = (
+                buf.guessed_action(guess, action, formal)
+                if rules.guessed_observation_as_action
+                else None
+            )
+            if guessed is not None and valid(guessed):
+                return self._take(index, removed, entry, guessed, "guessed_observation")
+            if rules.blind_trials:
+                for trial in buf.blind_trials(action, guessed):
+                    event = self._event(entry, trial, "blind")
+                    view = yield _Send(self._decision(trial, "sage", **event))
+                    self.view = view
+                    if not self._failed(view.observation):
+                        self._buffer_executed = True
+                        return self._take(index, removed, entry, trial, None)
+                    if trial == action:
+                        s.failed_messages.append(f"(in {room}) [{trial}] --> {view.observation}")
+                s.failed_counts[action] += 1
+            picked = self._reselect(action, guess, valid, listed)
+            if picked is not None:
+                return self._take(index, removed, entry, picked, "llm_selected")
+            removed.append(index)
+        self._drop(removed)
+        return None
+
+    def _event(self, entry: str, action: str, event: str) -> dict[str, Any]:
+        info: dict[str, Any] = {"buffer_event": event}
+        if action != entry:
+            info["buffer_from"] = entry
+        return info
+
+    def _take(self, index: int, removed: list[int], entry: str, action: str,
+              event: str | None) -> str:  # fmt: skip
+        s = self.state
+        del s.buffer[index]
+        if index < len(s.guesses):
+            del s.guesses[index]
+        self._drop(removed)
+        if event is not None:
+            self._info.update(self._event(entry, action, event))
+        return action
+
+    def _drop(self, removed: list[int]) -> None:
+        s = self.state
+        if removed:
+            self._info["buffer_dropped"] = self._info.get("buffer_dropped", []) + [
+                s.buffer[i] for i in removed
+            ]
+        s.buffer = [a for i, a in enumerate(s.buffer) if i not in removed]
+        s.guesses = [g for i, g in enumerate(s.guesses) if i not in removed]
+
+    def _reselect(self, action: str, guess: str | None, valid: Any,
+                  listed: list[str]) -> str | None:  # fmt: skip
+        """D11: let the LLM choose among the same-verb valid actions (not for a focus)."""
+        s, rules = self.state, self.rules
+        if action.startswith(FOCUS) or rules.reselect_candidates <= 0:
+            return None
+        candidates = buf.same_verb_candidates(action, listed, rules.reselect_candidates)
+        if not candidates:
+            s.failed_counts[action] += 1
+            return None
+        if len(candidates) == 1:  # [Q-26]: written back, then removed with the entry
+            return candidates[0] if rules.reselect_single else None
+        selection = self.sage.select_valid(action, candidates, guess, self.view.look,
+                                           self.view.inventory)  # fmt: skip
+        self._calls.append(selection.usage.to_dict())
+        return (
+            selection.action if selection.action is not None and valid(selection.action) else None
+        )
