@@ -62,9 +62,13 @@ class TaskDemos(ABC, Generic[DemoT]):
         self.count = count
         self._cache: dict[str, tuple[DemoT, ...]] = {}
 
+    def count_for(self, task_id: str) -> int:
+        """How many demonstrations ``task_id`` gets (``count`` unless a subclass says)."""
+        return self.count
+
     def for_task(self, task_id: str) -> tuple[DemoT, ...]:
         if task_id not in self._cache:
-            picked = self.build(shortest_successes(self.store, task_id, self.count))
+            picked = self.build(shortest_successes(self.store, task_id, self.count_for(task_id)))
             self._cache[task_id] = picked
         return self._cache[task_id]
 

@@ -145,6 +145,10 @@ class LLM:
     def __repr__(self) -> str:  # never shows the key
         return f"LLM(model={self.model!r}, api_base={self.api_base!r})"
 
+    def count_tokens(self, text: str) -> int:
+        """Tokens of ``text`` for this model (litellm's tokenizer for it; offline)."""
+        return int(load_litellm().token_counter(model=self.model, text=text))
+
     def complete(self, messages: Sequence[Message], **params: Any) -> Completion:
         """One chat completion (from the cache when possible)."""
         messages = [dict(m) for m in messages]

@@ -6,7 +6,7 @@ from swiftsage.sage.demos import Demo, DemoBank
 from swiftsage.sage.memory import Memory, SageState, build_memory, parse_look
 from swiftsage.sage.parser import Dropped, ParsedAction, ParseResult, parse_actions
 from swiftsage.sage.prompts import SagePrompts
-from swiftsage.sage.sage import Grounding, Plan, Sage, build_sage
+from swiftsage.sage.sage import Grounding, Plan, Sage, Selection, build_sage
 
 __all__ = [
     "ActionError",
@@ -27,6 +27,7 @@ __all__ = [
     "Sage",
     "SagePrompts",
     "SageState",
+    "Selection",
     "build_memory",
     "build_sage",
     "parse_actions",

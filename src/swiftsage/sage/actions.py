@@ -33,13 +33,13 @@ def _arity(template: str) -> int:
     return len(indices)
 
 
-def _reader(template: str) -> re.Pattern[str]:
+def _reader(template: str, case_sensitive: bool) -> re.Pattern[str]:
     """An anchored pattern reading ``template``'s arguments (each as long as possible)."""
     parts = _PLACEHOLDER.split(template)
     regex = "".join(
         re.escape(part) if i % 2 == 0 else f"(?P<a{part}>.+)" for i, part in enumerate(parts)
     )
-    return re.compile(rf"^{regex}$", re.IGNORECASE)
+    return re.compile(rf"^{regex}$", 0 if case_sensitive else re.IGNORECASE)
 
 
 @dataclass(frozen=True)
@@ -63,15 +63,20 @@ class ActionType:
 
 
 class ActionTable:
-    """Look-ups by name or alias, and the ScienceWorld phrasings each type reads."""
+    """Look-ups by name or alias, and the ScienceWorld phrasings each type reads.
 
-    def __init__(self, types: Iterable[Any]) -> None:
+    ``case_sensitive`` tables read ScienceWorld phrasings only in the case written (the
+    released code's ``formalize_action``); :meth:`find_exact` looks names up as written.
+    """
+
+    def __init__(self, types: Iterable[Any], *, case_sensitive: bool = False) -> None:
         self.types: list[ActionType] = []
         self._by_name: dict[str, ActionType] = {}
+        self._by_spelling: dict[str, ActionType] = {}
         readers: list[tuple[int, int, re.Pattern[str], ActionType]] = []
         for spec in types:
             forms: dict[int, str] = {}
-            for template in spec.forms:
+            for template in [*spec.forms, *getattr(spec, "write_only", ())]:
                 arity = _arity(template)
                 if arity in forms:
                     raise ConfigError(
@@ -86,16 +91,22 @@ class ActionTable:
                 if key in self._by_name:
                     raise ConfigError(f"action type name or alias {name!r} is used twice")
                 self._by_name[key] = action_type
+                self._by_spelling[name] = action_type
             self.types.append(action_type)
             for template in [*spec.forms, *spec.reads]:
                 literal = len(_PLACEHOLDER.sub("", template))
-                readers.append((literal, len(readers), _reader(template), action_type))
+                pattern = _reader(template, case_sensitive)
+                readers.append((literal, len(readers), pattern, action_type))
         # the most specific phrasing first ("use {0} on {1}" before "use {0}"), then table order
         readers.sort(key=lambda item: (-item[0], item[1]))
         self._readers = [(pattern, action_type) for _, _, pattern, action_type in readers]
 
     def find(self, name: str) -> ActionType | None:
         return self._by_name.get(normalise_name(name))
+
+    def find_exact(self, name: str) -> ActionType | None:
+        """The type whose name or alias is spelled exactly ``name`` (``PICK_UP``, not ``pick``)."""
+        return self._by_spelling.get(name)
 
     def read(self, action: str) -> tuple[ActionType, list[str]] | None:
         """The formal type and arguments of a ScienceWorld action string, if any."""
