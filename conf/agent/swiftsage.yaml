@@ -10,7 +10,7 @@ stop:                     # the released loop's caps (switch=original; ORIGINAL_
   min_entries: 100        # stop once this many rewards (the placeholder counts; null: never) …
   zero_reward_window: 30  # … end with this many zero rewards
   max_steps: 600          # recorded steps (2 × the released 300-move limit)
-  max_idle_iterations: 50 # ours: iterations in a row that send nothing to the simulator
+  max_idle_iterations: 10 # ours: iterations in a row that send nothing to the simulator
 build:
   _target_: swiftsage.agents.swiftsage.build_swiftsage
   _partial_: true

@@ -51,7 +51,7 @@ class StopRules:
     min_entries: int | None = 100  # stop when this many rewards (placeholder included) …
     zero_reward_window: int = 30  # … end with this many zero rewards; null min_entries: off
     max_steps: int | None = 600  # recorded steps (2 × the released step limit)
-    max_idle_iterations: int = 50  # our guard: iterations in a row that reach no simulator
+    max_idle_iterations: int = 10  # our guard: iterations in a row that reach no simulator
 
     def __post_init__(self) -> None:
         for name in ("min_entries", "max_steps"):
@@ -100,6 +100,7 @@ class _Episode:
     idle: int = 0  # iterations since the last recorded step (no_action_done)
     sage_focused: bool = False
     swift_focus_attempts: int = 0
+    last_score: int = 0  # the simulator's score after the last recorded step
 
     @property
     def step(self) -> int:
@@ -123,6 +124,11 @@ class ReleasedSwiftSage:
         self.rules = switch.original
         self.stop = StopRules(**dict(stop or {}))
         self.ranker = fallback_ranker
+        if self.rules.reselect_candidates > 0 and not getattr(sage.prompt, "select", None):
+            raise ConfigError(
+                "switch.original.reselect_candidates needs a Sage prompt with a select "
+                "template (prompt=sage_original), or set switch.original.reselect_candidates=0"
+            )
         self._pending: _Swift | _Send | None = None
         self._calls: list[dict[str, Any]] = []
         self._info: dict[str, Any] = {}
@@ -214,14 +220,14 @@ class ReleasedSwiftSage:
         """B12.3–B13: append the step (issued in ``room``), note a failure, count focuses."""
         s = self.state
         s.idle = 0
-        last_score = s.entries[-1].score
-        score = view.score / 100
-        s.entries.append(HistoryEntry(action, view.observation, score, score - last_score, room))
+        reward = (view.score - s.last_score) / 100
+        s.last_score = view.score
+        s.entries.append(HistoryEntry(action, view.observation, view.score / 100, reward, room))
         s.records.append(view.step or StepRecord(action, view.observation, 0, view.score,
                                                  view.done, view.moves, "", "", ""))  # fmt: skip
         if self._failed(view.observation):
             s.failed_messages.append(f"(in {room}) [{action}] --> {view.observation}")
-        if score - last_score > 0 and action.startswith(FOCUS):
+        if reward > 0 and action.startswith(FOCUS):
             s.useful_focus.append(action)
 
     def _failed(self, observation: str) -> bool:
@@ -271,12 +277,8 @@ class ReleasedSwiftSage:
                    listed: list[str]) -> bool:  # fmt: skip
         """B10.1 / C8: install Sage's buffer (``True``), or pick the SBERT fallback."""
         s = self.state
-        steps = tuple(s.records)
-        if self.rules.rewritten_history:  # [Q-6] Sage reads the rewritten history too
-            pairs = zip(s.records, s.entries[1:], strict=True)
-            steps = tuple(replace(r, action=e.action, observation=e.observation) for r, e in pairs)
         state = SageState(
-            s.task_id, s.task, steps, self.view.look, self.view.inventory,
+            s.task_id, s.task, tuple(s.records), self.view.look, self.view.inventory,
             locations=tuple(e.location for e in s.entries[1:]),
             room_looks=tuple((r, look) for r, look in s.room_looks.items() if r),
             failed_messages=tuple(s.failed_messages), swift_hint=choice.action,
@@ -324,9 +326,7 @@ class ReleasedSwiftSage:
             if buf.stops_before(
                 position, entry, rules.buffer_tries_per_step, rules.focus_only_at_head
             ):
-                self._info["buffer_dropped"] = self._info.get("buffer_dropped", []) + [
-                    a for i, a in enumerate(s.buffer) if i not in removed
-                ]
+                self._info["buffer_dropped"] = self._info.get("buffer_dropped", []) + s.buffer
                 s.buffer, s.guesses = [], []
                 return None
             position += 1

@@ -118,7 +118,8 @@ class OriginalSwitchConfig:
     )  # fmt: skip
     double_wait: bool = True  # B3: wait once more after a wait that changed nothing
     clean_history_for_swift: bool = True  # B5: Swift sees the cleaned history
-    # the teleport→go rewrite stays in the history that the repeat test and Sage read
+    # the repeat test compares with the history as Swift's cleaning rewrote it
+    # (teleport→go); Sage's prompts have their own flag (prompt.original.plan.swift_rewrite)
     rewritten_history: bool = True
     # B7: forcing rules
     force_after_idle_iterations: int = 2  # iterations since the last recorded step
