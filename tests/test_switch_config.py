@@ -1,0 +1,92 @@
+"""The switch group's presets and every rule of switch=original compose; mistakes fail."""
+
+from dataclasses import fields
+
+import pytest
+from hydra.errors import ConfigCompositionException
+
+from swiftsage.config.schema import OriginalSwitchConfig
+from swiftsage.rules.valid import FilterRules
+from swiftsage.tasks import TASK_IDS
+
+SCALARS = {
+    f.name: f.type for f in fields(OriginalSwitchConfig) if f.type in ("int", "bool", "str | None")
+}
+
+
+def test_the_original_preset_holds_the_released_values(compose_cfg):
+    rules = compose_cfg("switch=original").switch.original
+    assert compose_cfg("switch=original").switch.policy == "original"
+    assert (rules.max_consecutive_sage, rules.buffer_tries_per_step, rules.fallback_beams) == (
+        2,
+        2,
+        3,
+    )
+    assert rules.failure_substrings == ["can't", "not", "doesn't"]
+    assert rules.valid_filter.focus_overlap_exempt == [
+        "4-4",
+        "4-1",
+        "4-2",
+        "4-3",
+        "7-1",
+        "7-3",
+        "7-2",
+        "2-2",
+    ]
+    # the preset spells out the schema's defaults
+    assert rules == compose_cfg("switch=original", "switch.original={}").switch.original
+    assert compose_cfg().switch.original is None  # the paper's preset has none
+
+
+def test_the_per_task_tables_name_known_tasks(compose_cfg):
+    rules = compose_cfg("switch=original").switch.original
+    tables = [*rules.focus_target_counts, *rules.valid_filter.focus_overlap_exempt,
+              *rules.valid_filter.examine_overlap_exempt]  # fmt: skip
+    assert set(tables) <= set(TASK_IDS)
+
+
+def test_every_rule_overrides_alone(compose_cfg):
+    values = {"int": ("7", 7), "bool": ("false", False), "str | None": ("some/model", "some/model")}
+    overrides = {name: values[kind] for name, kind in SCALARS.items()}
+    texts = [f"switch.original.{n}={text}" for n, (text, _) in overrides.items()]
+    cfg = compose_cfg("switch=original", *texts)
+    assert {n: cfg.switch.original[n] for n in overrides} == {
+        n: v for n, (_, v) in overrides.items()
+    }
+    one = compose_cfg("switch=original", "switch.original.blind_trials=false").switch.original
+    base = compose_cfg("switch=original").switch.original
+    assert {k for k in base if base[k] != one[k]} == {"blind_trials"}
+
+
+def test_every_filter_rule_composes(compose_cfg):
+    names = [f.name for f in fields(FilterRules)]
+    cfg = compose_cfg("switch=original", *(
+        f"switch.original.valid_filter.{n}={'false' if f.type == 'bool' else '[]'}"
+        for n, f in zip(names, fields(FilterRules), strict=True)
+    ))  # fmt: skip
+    assert all(cfg.switch.original.valid_filter[n] in ([], False) for n in names)
+
+
+@pytest.mark.parametrize(
+    "override",
+    ["switch.policy=released", "switch.original.max_consecutive_sage=two",
+     "switch.original.calm_windw=5", "switch.original.valid_filter.added=wait"],
+)  # fmt: skip
+def test_typos_and_wrong_types_fail_at_composition(compose_cfg, override):
+    with pytest.raises(ConfigCompositionException):
+        compose_cfg("switch=original", override)
+
+
+def test_an_unknown_policy_names_the_valid_ones(compose_cfg):
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_cfg("switch.policy=released")
+    assert "paper" in str(err.value.__cause__) and "original" in str(err.value.__cause__)
+
+
+def test_the_paper_experiments_use_the_released_presets(compose_cfg):
+    for experiment in ("swiftsage_gpt4", "swiftsage_chatgpt"):
+        cfg = compose_cfg(f"+experiment={experiment}")
+        assert cfg.switch.policy == "original" and cfg.prompt.name == "sage_original"
+        assert cfg.agent.stop.min_entries == 100 and cfg.agent.stop.zero_reward_window == 30
+    back = compose_cfg("+experiment=swiftsage_gpt4", "switch=paper")
+    assert back.switch.policy == "paper" and back.switch.original is None
