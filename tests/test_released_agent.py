@@ -268,3 +268,16 @@ def test_the_released_swiftsage_end_to_end_with_the_tiny_policy(
     assert episode.steps and all(
         "candidates_valid" in s.info for s in episode.steps if s.candidates
     )
+
+
+def test_a_wait_that_changed_nothing_is_waited_again_and_steps_are_capped(session, make_agent):
+    agent = make_agent("agent.stop.max_steps=6")
+    episode = Episode(session, agent)
+    episode.walk([*WALK, "teleport to hallway", "wait"])
+    again = episode.step(["look at chair"])
+    assert (
+        again.action == "wait"
+        and again.info["double_wait"]
+        and "candidates_valid" not in again.info
+    )
+    assert episode.step(["look at chair"]).end_episode == "max_steps"
