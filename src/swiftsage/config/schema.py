@@ -156,7 +156,11 @@ class OriginalSwitchConfig:
 
 @dataclass
 class SwitchConfig:
-    """When SwiftSage hands control from Swift to Sage (paper §3.4, appendix B.3)."""
+    """When SwiftSage hands control from Swift to Sage (paper §3.4, appendix B.3).
+
+    The fields below ``original`` are the paper's rules (``policy: paper``); with ``policy:
+    original`` the agent follows ``original`` instead and ignores them.
+    """
 
     name: str = "paper"
     policy: SwitchPolicy = SwitchPolicy.paper
