@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 from swiftsage.env.records import StepRecord
@@ -30,4 +31,25 @@ def episode_state() -> SageState:
         tuple(StepRecord.from_dict(step) for step in data["steps"]),
         data["look"],
         data["inventory"],
+    )
+
+
+def original_state() -> SageState:
+    """:func:`episode_state` with what an agent of the released structure tracks."""
+    state = episode_state()
+    looks: dict[str, str] = {}
+    for step in state.steps:
+        looks[step.room] = step.look
+    looks["living room"] = state.look
+    return replace(
+        state,
+        locations=tuple(step.room for step in state.steps),
+        room_looks=tuple(looks.items()),
+        failed_messages=(
+            "(kitchen) [open thermometer] --> The thermometer is not openable.",
+            "(living room) [pick up unknown substance] --> No known action matches that input.",
+            "(kitchen) [open thermometer] --> The thermometer is not openable.",
+        ),
+        swift_hint="teleport to bathroom",
+        focused=("focus on thermometer",),
     )
