@@ -229,3 +229,48 @@ def test_the_lite_plan_is_used_for_long_prompts_of_the_listed_models(compose_cfg
     assert "In bathroom: " in plan_request(listed)  # short: full
     lite = plan_request(listed, "prompt.original.lite.min_tokens=100")
     assert "In bathroom: " not in lite and "In kitchen, You move the thermometer" in lite
+
+
+# demonstrations (C4) from our own train trajectories
+
+
+def test_demonstrations_are_built_from_our_train_trajectories(compose_cfg, prepared_tiny):
+    from swiftsage.data.demos import shortest_successes
+    from swiftsage.data.prepare import trajectory_store_dir
+    from swiftsage.data.trajectories import TrajectoryStore
+
+    def bank(*overrides: str) -> OriginalSage:
+        cfg = compose_cfg("prompt=sage_original", "data=tiny", *overrides)
+        store = trajectory_store_dir(prepared_tiny, cfg.data, cfg.env)
+        return Sage.from_config(LLM("openai/never-called"), cfg.prompt, store), store
+
+    sage, store = bank()
+    for task_id in ("4-2", "7-1", "6-2"):
+        demos = sage.structured_demos.for_task(task_id)
+        gold = shortest_successes(TrajectoryStore(store), task_id, 2)
+        assert len(demos) == 2 and [d.variation for d in demos] == [t.variation for t in gold]
+        for demo, trajectory in zip(demos, gold, strict=True):
+            assert demo.task == trajectory.task_description.strip()
+            kept = [
+                s.action.replace("go to ", "teleport to ", 1)
+                if s.action.startswith("go to ")
+                else s.action
+                for s in trajectory.steps
+                if not s.action.startswith(("open door", "close door", "look around"))
+            ]
+            steps = [line for line in demo.lines if line.kind == "step"]
+            # nothing else is left out; each as the parser reads its formal call back
+            # (wait1 → WAIT() → wait, pour a in b → POUR(a, b) → pour a into b)
+            assert [line.action for line in steps] == [
+                sage.recover(sage.formalize(a)) for a in kept
+            ]
+            for line in steps:
+                assert sage.recover(line.formal) == line.action  # formal ↔ text
+                assert line.room and "\n" not in line.observation
+            assert demo.text.count("(in ") == len(steps)
+    assert any("TELEPORT(" in d.text for d in sage.structured_demos.for_task("4-2"))
+    again, _ = bank()
+    assert again.structured_demos.for_task("6-2") == sage.structured_demos.for_task("6-2")
+    single, _ = bank("prompt.demos.single=[6-2]")
+    assert len(single.structured_demos.for_task("6-2")) == 1
+    assert len(single.structured_demos.for_task("4-2")) == 2
