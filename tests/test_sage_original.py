@@ -111,7 +111,7 @@ def test_golden_prompts_have_the_released_parts_in_order():
         "- 3. In kitchen, pick up thermometer --> You move the thermometer",
         "In bathroom: a ",  # rooms seen before, in first-visit order
         "In kitchen: a chair, a counter",
-        "* Current location *: This room is called the living room.",
+        "* Where I am now *: This room is called the living room.",
         "FOCUS on:  thermometer",
         '"teleport to bathroom"',  # Swift's hint
         "(kitchen) [open thermometer] --> The thermometer is not openable.\n(living room)",
@@ -132,7 +132,7 @@ def test_golden_prompts_have_the_released_parts_in_order():
         "- (in kitchen) Action: FOCUS(thermometer) --> You focus",  # the history (C3.8)
         "[open thermometer]",
         "A1: The thermometer",
-        "In current environment: This room is called the living room.",
+        "What I see here now: This room is called the living room.",
         "- WAIT() : ", "- TELEPORT(room) : ", "- PICK(object) : ", "- FOCUS(object) : ",
         "FOCUS may be used only on these items: thermometer, unknown substance B .",
         "Action 1: [...] -->",
@@ -274,3 +274,11 @@ def test_demonstrations_are_built_from_our_train_trajectories(compose_cfg, prepa
     single, _ = bank("prompt.demos.single=[6-2]")
     assert len(single.structured_demos.for_task("6-2")) == 1
     assert len(single.structured_demos.for_task("4-2")) == 2
+
+
+def test_an_unknown_style_fails_at_composition_naming_the_valid_ones(compose_cfg):
+    from hydra.errors import ConfigCompositionException
+
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_cfg("prompt=sage_original", "prompt.style=released")
+    assert "paper" in str(err.value.__cause__) and "original" in str(err.value.__cause__)

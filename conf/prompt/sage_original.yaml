@@ -160,7 +160,7 @@ plan: |-
   In {{ r.room }}: {{ r.look }}
   {% endfor %}
   {% endif %}
-  * Current location *: {{ look }}
+  * Where I am now *: {{ look }}
   {{ inventory|replace("Your ", "My ") }}
   {% if focused %}
   Note: I have already used FOCUS on: {{ focused|map("replace", "focus on", "")|join(", ") }}
@@ -225,7 +225,7 @@ ground: |-
   I asked my teacher, and the teacher gave me this advice:
   {{ plan|replace("Question", "Answer")|replace("Answer", "Advice") }}
 
-  In current environment: {{ look }}
+  What I see here now: {{ look }}
   {{ inventory }}
   Which actions should I take next, here, to complete the next subgoal?
   If a suggested subgoal needs knowledge to decide (e.g. finding or comparing properties of objects and animals), please make that decision for me.
