@@ -72,7 +72,11 @@ class OriginalSage(Sage):
         return cls(llm, prompt, table, demos)
 
     def formalize(self, action: str) -> str | None:
-        """``formalize_action`` (C6.4): ``pick up x`` → ``PICK(x)``; ``None`` without a form."""
+        """``formalize_action`` (C6.4): ``pick up x`` → ``PICK(x)``; ``None`` without a form.
+
+        The table tries the most specific phrasing first (``open door to`` before ``open``),
+        which reads every action as the released list's first match does.
+        """
         return self.table.to_formal(action)
 
     def recover(self, formal: str) -> str | None:
