@@ -29,6 +29,7 @@ class Reply:
     completion_tokens: int = 5
     delay_s: float = 0.0  # stall this long before answering (the client may time out)
     headers: dict[str, str] = field(default_factory=dict)
+    choices: tuple[str, ...] = ()  # several answers (a call with ``n`` > 1); else ``text``
 
 
 Responder = Callable[[dict[str, Any]], Reply]
@@ -134,11 +135,8 @@ def _completion(body: dict[str, Any], reply: Reply) -> dict[str, Any]:
         "created": int(time.time()),
         "model": body.get("model", "scripted"),
         "choices": [
-            {
-                "index": 0,
-                "message": {"role": "assistant", "content": reply.text},
-                "finish_reason": "stop",
-            }
+            {"index": i, "message": {"role": "assistant", "content": text}, "finish_reason": "stop"}
+            for i, text in enumerate(reply.choices or (reply.text,))
         ],
         "usage": {
             "prompt_tokens": reply.prompt_tokens,

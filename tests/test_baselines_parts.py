@@ -51,6 +51,9 @@ BASELINE_PROMPTS = {
     "saycan_paper": "saycan",
     "react_paper": "react",
     "reflexion_paper": "reflexion",
+    "saycan_original": "saycan",
+    "react_original": "react",
+    "reflexion_original": "reflexion",
 }
 
 

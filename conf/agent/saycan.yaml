@@ -1,13 +1,16 @@
-# SayCan (paper §2.3, §4.2): the LLM (llm/) lists its top 5 next actions (prompt=saycan_paper);
-# SentenceBERT similarity to them ranks the valid actions, and the best one is executed.
+# SayCan (paper §2.3, §4.2): the LLM (llm/) proposes next actions, SentenceBERT maps them onto
+# valid ones. Its rules and prompt are a preset: agent/rules=saycan_paper (the default,
+# prompt=saycan_paper) or saycan_original (the released code's, ORIGINAL_CODE.md F2).
 defaults:
-  - override /prompt@_global_.prompt: saycan_paper
+  - rules: saycan_paper
   - _self_
 
 name: saycan
 paper_row: saycan_gpt4
 uses_swift: false
 uses_llm: true
+step_limit: ${agent.rules.step_limit}               # set: overrides eval.step_limit
+resolve_ambiguity: ${agent.rules.resolve_ambiguity} # set: overrides env.resolve_ambiguity
 parts: [llm, prompt, demos, reranker]   # built once per run (swiftsage.agents.factory)
 reranker:
   _target_: swiftsage.baselines.rerank.SentenceReranker
@@ -18,4 +21,7 @@ reranker:
 build:
   _target_: swiftsage.agents.saycan.SayCanAgent
   _partial_: true
-  fallback_action: look around    # when no line of the answer is an action
+  fallback_action: ${agent.rules.fallback_action}   # when no line of the answer is an action
+  grounding: ${agent.rules.grounding}
+  loop_stop: ${agent.rules.loop_stop}
+  placeholder: ${agent.rules.placeholder}

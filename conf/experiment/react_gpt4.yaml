@@ -4,6 +4,7 @@
 defaults:
   - override /recipe: pipeline
   - override /agent: react
+  - override /agent/rules: react_original   # the released code's rules (agent/rules=react_paper: the paper's)
   - override /llm: gpt4
   - override /data: paper
   - override /eval: test10

@@ -4,6 +4,7 @@
 defaults:
   - override /recipe: pipeline
   - override /agent: reflexion
+  - override /agent/rules: reflexion_original   # the released code's rules (agent/rules=reflexion_paper: the paper's)
   - override /llm: gpt4
   - override /data: paper
   - override /eval: test10

@@ -4,6 +4,7 @@
 defaults:
   - override /recipe: pipeline
   - override /agent: saycan
+  - override /agent/rules: saycan_original   # the released code's rules (agent/rules=saycan_paper: the paper's)
   - override /llm: gpt4
   - override /data: paper
   - override /eval: test10

@@ -4,6 +4,7 @@
 defaults:
   - override /recipe: pipeline
   - override /agent: swift_only
+  - override /agent/rules: swift_only_original   # the released rules (swift_only_paper: the paper's)
   - override /data: paper
   - override /model: flan_t5_large
   - override /trainer: gpu

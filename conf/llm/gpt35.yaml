@@ -6,3 +6,4 @@ defaults:
 name: gpt35
 model: gpt-3.5-turbo
 api_key_env: OPENAI_API_KEY
+context_tokens: 4096

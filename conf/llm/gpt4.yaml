@@ -6,3 +6,4 @@ defaults:
 name: gpt4
 model: gpt-4-0613
 api_key_env: OPENAI_API_KEY
+context_tokens: 8192

@@ -3,6 +3,10 @@
 The agent keeps the episode's turns (:class:`~swiftsage.baselines.turns.TurnLog`) and
 builds the template context every prompt of theirs renders from: the task, the
 demonstrations of its task type, the recent history, the current look, inventory, score.
+
+The released code's rules are options: ``prompt.call`` (the call's samples, temperatures,
+stop), ``prompt.length`` (its length control), an empty ``prompt.system`` (one user
+message), and the agent's ``grounding`` and ``loop_stop`` (:mod:`swiftsage.baselines.released`).
 """
 
 from __future__ import annotations
@@ -10,12 +14,16 @@ from __future__ import annotations
 from typing import Any
 
 from swiftsage.agents.base import EpisodeInfo, NoSwift
+from swiftsage.agents.swift_only import is_valid
+from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
 from swiftsage.baselines.demos import TrajectoryDemos
+from swiftsage.baselines.released import Embed, Grounded, RecordedActions, flatten
 from swiftsage.baselines.templates import require_prompt
+from swiftsage.baselines.transcript import PromptWindow, cut_demos
 from swiftsage.baselines.turns import TurnLog, recent
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
-from swiftsage.templates import TemplateSet, prompt_name
+from swiftsage.templates import Message, TemplateSet, prompt_name
 
 
 def tidy(text: str) -> str:
@@ -39,21 +47,33 @@ class PromptedAgent(NoSwift):
         prompt: Any,
         demos: TrajectoryDemos | None = None,
         fallback_action: str = "look around",
+        *,
+        grounding: ReleasedGroundingConfig | None = None,
+        loop_stop: LoopStopConfig | None = None,
+        placeholder: str = "look around",
     ) -> None:
         require_prompt(prompt, self.schema, self.name, self.option)
         self.llm = llm
         self.prompt = prompt
         self.demos = demos
         self.fallback_action = fallback_action
-        self.text = TemplateSet(prompt, self.templates, prompt_name(prompt))
-        self.log = TurnLog(prompt.history.observation_chars)
+        keys = tuple(k for k in self.templates if k != "system" or prompt.system)
+        self.text = TemplateSet(prompt, keys, prompt_name(prompt))
+        self.log = TurnLog(prompt.history.observation_chars, prompt.history.condense)
+        self.recorded = RecordedActions(grounding, loop_stop, placeholder)
+        self.window = PromptWindow(prompt.get("length"))
+        self.start = ""
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
         self.log.start(episode.task.task_id, episode.task_description)
+        self.recorded.start()
+        self.window.reset()
+        self.start = flatten(view.observation)
 
     def observe(self, view: EnvView) -> str | None:
         if view.step is not None:
             self.log.executed(view.step.action, view.step.observation, view.score)
+            self.recorded.record(view.step.action)
         return None
 
     def context(self, view: EnvView) -> dict[str, Any]:
@@ -67,4 +87,44 @@ class PromptedAgent(NoSwift):
             "look": tidy(view.look),
             "inventory": tidy(view.inventory),
             "score": view.score,
+            "start": self.start,
         }
+
+    def chat(self, key: str, **context: Any) -> list[Message]:
+        """``key`` as chat messages: after the ``system`` one, unless that prompt is empty."""
+        if self.prompt.system:
+            return self.text.messages(key, **context)
+        return [{"role": "user", "content": self.text.render(key, **context)}]
+
+    def fitted(self, key: str, context: dict[str, Any]) -> list[Message]:
+        """``key`` rendered whole, or cut to ``prompt.length`` (example, then episode turns)."""
+        demos, history = context["demos"], context["history"]
+
+        def render(example_cut: int, episode_cut: int) -> str:
+            cut = {"demos": cut_demos(demos, example_cut), "history": history[episode_cut:]}
+            return self.chat(key, **{**context, **cut})[-1]["content"]
+
+        example_turns = sum(len(d.turns) for d in demos)
+        text = self.window.render(render, (example_turns, len(history)))
+        return [*self.chat(key, **context)[:-1], {"role": "user", "content": text}]
+
+    def ask(self, messages: list[Message], call: Any) -> tuple[list[str], list[dict[str, Any]]]:
+        """The answers of ``call``: its temperatures tried in order until the first answer
+        has ``call.min_chars`` characters (else one empty answer), with every call's usage."""
+        usage: list[dict[str, Any]] = []
+        for temperature in call.temperatures:
+            completion = self.llm.complete(
+                messages, n=call.samples, temperature=temperature, max_tokens=call.max_tokens,
+                stop=list(call.stop) or None, top_p=call.top_p,
+            )  # fmt: skip
+            usage.append(completion.usage.to_dict())
+            answers = list(completion.texts or (completion.text,))
+            if len(answers[0].strip()) >= call.min_chars:
+                return answers, usage
+        return [""], usage
+
+    def ground_released(self, predictions: list[str], view: EnvView, embed: Embed | None = None
+                        ) -> Grounded:  # fmt: skip
+        """F0 on the current view, with the validity test of every agent."""
+        state = (view.look, view.inventory, view.valid_actions or ())
+        return self.recorded.ground(predictions, state, lambda a: is_valid(a, view), embed)

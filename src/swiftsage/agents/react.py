@@ -7,6 +7,12 @@ An answer starting with ``prompt.think_prefix`` is a thought: it goes into the h
 again, up to ``max_thoughts`` thoughts per action. An action that is not valid verbatim is
 grounded to the nearest valid action by edit distance. The calls of the thoughts are
 charged to the action that follows them, so tokens per action count every call.
+
+As released (``agent/rules=react_original``, ORIGINAL_CODE.md F3): ``prompt.call`` is one
+stripped line at temperature 0, a thought when it starts with ``think_prefix``; an action
+goes through the released grounding (F0, shared words); with ``think_turns_count`` [Q-32]
+a thought is a recorded action (toward ``max_turns``, the loop stop and the last-N
+exclusion), and ``max_turns`` ends the episode.
 """
 
 from __future__ import annotations
@@ -36,10 +42,15 @@ class ReActAgent(PromptedAgent):
         prompt: Any,
         demos: TrajectoryDemos | None = None,
         fallback_action: str = "look around",
-        max_thoughts: int = 2,
+        max_thoughts: int | None = 2,
+        think_turns_count: bool = False,
+        max_turns: int | None = None,
+        **released: Any,
     ) -> None:
-        super().__init__(llm, prompt, demos, fallback_action)
+        super().__init__(llm, prompt, demos, fallback_action, **released)
         self.max_thoughts = max_thoughts
+        self.think_turns_count = think_turns_count
+        self.max_turns = max_turns
 
     def context(self, view: EnvView) -> dict[str, Any]:
         return {
@@ -51,24 +62,47 @@ class ReActAgent(PromptedAgent):
 
     def messages(self, view: EnvView) -> list[Message]:
         """The prompt of the next call (the episode's thoughts so far included)."""
-        return self.text.messages("act", **self.context(view))
+        return self.fitted("act", self.context(view))
+
+    def stop_reason(self) -> str | None:
+        """Why the episode ends before the next call: the turn cap or the loop stop."""
+        if self.max_turns is not None and self.recorded.turns >= self.max_turns:
+            return f"turn cap: {self.max_turns} recorded turns"
+        return self.recorded.stop_reason()
+
+    def answer(self, view: EnvView, calls: list[dict[str, Any]]) -> Step:
+        """The next answer: a thought or an action."""
+        if self.prompt.call is None:
+            completion = self.llm.complete(
+                self.messages(view), max_tokens=self.prompt.answer_tokens
+            )
+            calls.append(completion.usage.to_dict())
+            return parse_step(completion.text, self.prompt.think_prefix)
+        answers, usage = self.ask(self.messages(view), self.prompt.call)
+        calls.extend(usage)
+        line = answers[0].strip()  # F3: the released code read the stripped answer as it is
+        if line.startswith(self.prompt.think_prefix):
+            return Step(thought=line.removeprefix(self.prompt.think_prefix).strip())
+        return Step(action=line) if line else Step(problem="empty answer")
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
         calls: list[dict[str, Any]] = []
         thoughts: list[str] = []
         while True:
-            completion = self.llm.complete(
-                self.messages(view), max_tokens=self.prompt.answer_tokens
-            )
-            calls.append(completion.usage.to_dict())
-            step = parse_step(completion.text, self.prompt.think_prefix)
+            stop = self.stop_reason()
+            if stop is not None:
+                info = {"thoughts": thoughts} if thoughts else {}
+                return Decision("", self.name, tuple(calls), info, end_episode=stop)
+            step = self.answer(view, calls)
             if not step.thought:
                 break
-            if len(thoughts) == self.max_thoughts:
+            if self.max_thoughts is not None and len(thoughts) == self.max_thoughts:
                 step = Step(problem=f"more than {self.max_thoughts} thoughts in a row")
                 break
             self.log.think(step.thought)
             thoughts.append(step.thought)
+            if self.think_turns_count:
+                self.recorded.record(f"{self.prompt.think_prefix} {step.thought}")
         info: dict[str, Any] = {"thoughts": thoughts} if thoughts else {}
         return Decision(self._ground(step, view, info), self.name, tuple(calls), info)
 
@@ -78,6 +112,10 @@ class ReActAgent(PromptedAgent):
             info["problem"] = step.problem
             return self.fallback_action
         info["generated"] = step.action
+        if self.recorded.grounding is not None:
+            grounded = self.ground_released([step.action], view)
+            info["grounding"] = grounded.how
+            return grounded.action or self.fallback_action
         grounded = nearest_valid(step.action, view.valid_actions or ())
         if grounded is None:
             return step.action

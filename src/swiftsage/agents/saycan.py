@@ -4,6 +4,10 @@ Each step the LLM lists its top ``prompt.candidates`` next actions from the hist
 the current state; :class:`~swiftsage.baselines.rerank.SentenceReranker` scores every
 currently valid action by its SentenceBERT similarity to them, and the best valid action
 is executed. An answer with no usable line falls back to ``fallback_action``.
+
+As released (``agent/rules=saycan_original``, ORIGINAL_CODE.md F2): ``prompt.call`` asks
+for 5 one-line samples at temperature 0.5, the released grounding (F0) with SentenceBERT
+picks the action, and the loop stop ends an episode that repeats itself.
 """
 
 from __future__ import annotations
@@ -34,25 +38,42 @@ class SayCanAgent(PromptedAgent):
         reranker: SentenceReranker,
         demos: TrajectoryDemos | None = None,
         fallback_action: str = "look around",
+        **released: Any,
     ) -> None:
-        super().__init__(llm, prompt, demos, fallback_action)
+        super().__init__(llm, prompt, demos, fallback_action, **released)
         self.reranker = reranker
 
     def messages(self, view: EnvView) -> list[Message]:
-        """The step's prompt."""
-        return self.text.messages("act", **self.context(view), candidates=self.prompt.candidates)
+        """The step's prompt (cut to ``prompt.length`` when set)."""
+        return self.fitted("act", {**self.context(view), "candidates": self.prompt.candidates})
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
-        completion = self.llm.complete(self.messages(view), max_tokens=self.prompt.answer_tokens)
-        calls = (completion.usage.to_dict(),)
-        proposed = parse_candidates(completion.text, self.prompt.candidates)
-        ranked = self.reranker.rank(proposed.actions, view.valid_actions or ())
-        info: dict[str, Any] = {"candidates": list(proposed.actions)}
-        if proposed.dropped:
-            info["dropped"] = list(proposed.dropped)
+        stop = self.recorded.stop_reason()
+        if stop is not None:
+            return Decision("", self.name, end_episode=stop)
+        proposals, calls, info = self._propose(view)
+        if self.recorded.grounding is not None:
+            grounded = self.ground_released(proposals or [""], view, self.reranker.embed)
+            info["grounding"] = grounded.how
+            return Decision(grounded.action or self.fallback_action, self.name, calls, info)
+        ranked = self.reranker.rank(proposals, view.valid_actions or ())
         if not ranked:
-            info["fallback"] = "no candidate" if not proposed.actions else "no valid action"
+            info["fallback"] = "no candidate" if not proposals else "no valid action"
             return Decision(self.fallback_action, self.name, calls, info)
         best = ranked[0]
         info |= {"closest_candidate": best.candidate, "similarity": round(best.score, 4)}
         return Decision(best.action, self.name, calls, info)
+
+    def _propose(self, view: EnvView) -> tuple[list[str], tuple[dict[str, Any], ...], dict]:
+        """The LLM's proposals: ``prompt.call``'s samples, stripped (F2), or the ranked list
+        of one answer."""
+        if self.prompt.call is not None:
+            samples, calls = self.ask(self.messages(view), self.prompt.call)
+            samples = [s.strip() for s in samples]
+            return samples, tuple(calls), {"samples": samples}
+        completion = self.llm.complete(self.messages(view), max_tokens=self.prompt.answer_tokens)
+        proposed = parse_candidates(completion.text, self.prompt.candidates)
+        info: dict[str, Any] = {"candidates": list(proposed.actions)}
+        if proposed.dropped:
+            info["dropped"] = list(proposed.dropped)
+        return list(proposed.actions), (completion.usage.to_dict(),), info

@@ -1,10 +1,18 @@
-"""Swift alone: its best valid candidate each step, avoiding an immediate repeat."""
+"""Swift alone: its best valid candidate each step, avoiding an immediate repeat.
+
+With ``grounding`` set (``agent/rules=swift_only_original``) it plays as the released
+Swift-only baseline (ORIGINAL_CODE.md F1): the released grounding of its candidates
+(:mod:`swiftsage.baselines.released`) and, with ``loop_stop``, the loop stop.
+"""
 
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
+from swiftsage.baselines.released import RecordedActions, rewrite
 from swiftsage.env.records import StepRecord
 from swiftsage.evaluate.episode import EnvView, ground_go_to
 
@@ -55,22 +63,59 @@ class SwiftOnlyAgent:
     needs_valid_actions = True
     needs_gold_path = False
 
-    def __init__(self, contexts: ContextFn, avoid_repeats: bool = True) -> None:
+    def __init__(
+        self,
+        contexts: ContextFn,
+        avoid_repeats: bool = True,
+        grounding: ReleasedGroundingConfig | None = None,
+        loop_stop: LoopStopConfig | None = None,
+        placeholder: str = "look around",
+        fallback_action: str = "look around",
+    ) -> None:
         self.history = SwiftHistory(contexts)
         self.avoid_repeats = avoid_repeats
+        self.recorded = RecordedActions(grounding, loop_stop, placeholder)
+        self.fallback_action = fallback_action
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
         self.history.start(episode, view)
+        self.recorded.start()
 
     def observe(self, view: EnvView) -> str | None:
         self.history.observe(view)
+        if view.step is not None:
+            self.recorded.record(view.step.action)
         return self.history.context(view)
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
+        stop = self.recorded.stop_reason()
+        if stop is not None:
+            return Decision("", "swift", end_episode=stop)
         candidates = list(candidates or ())
+        if self.recorded.grounding is not None and candidates:
+            return self._released(view, candidates)
         avoid = self.history.last_action if self.avoid_repeats else None
         choice = best_candidate(candidates, view, avoid)
         fallback = next((c for c in candidates if c != avoid), candidates[0] if candidates else "")
-        return Decision(
-            choice or fallback or "look around", "swift", info={"valid": choice is not None}
-        )
+        info = {
+            "valid": choice is not None,
+            "candidates_valid": [c != avoid and is_valid(c, view) for c in candidates],
+        }
+        return Decision(choice or fallback or self.fallback_action, "swift", info=info)
+
+    def _released(self, view: EnvView, candidates: list[str]) -> Decision:
+        """F1: the released grounding of Swift's candidates (F0, without SentenceBERT)."""
+        rules = self.recorded.filter(view.look, view.inventory)
+        grounding = self.recorded.ground(
+            candidates, (view.look, view.inventory, view.valid_actions or ()),
+            lambda a: is_valid(a, view),
+        )  # fmt: skip
+        info: dict[str, Any] = {
+            "valid": grounding.how.startswith("prediction"),
+            "candidates_valid": [
+                rules.accepts(rewrite(c, rules.cfg), lambda a: is_valid(a, view))
+                for c in candidates
+            ],
+            "grounding": grounding.how,
+        }
+        return Decision(grounding.action or self.fallback_action, "swift", info=info)

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from swiftsage.baselines.released import flatten
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.turns import Turn, act_turn
 from swiftsage.data.demos import TaskDemos
@@ -29,6 +30,7 @@ class Demo:
     task: str
     turns: tuple[Turn, ...]
     truncated: bool
+    start: str = ""  # the look before the first action, newlines and tabs as spaces
 
     @property
     def actions(self) -> int:
@@ -72,9 +74,12 @@ class TrajectoryDemos(TaskDemos[Demo]):
                 turns.append(Turn(thought=thought))
             for step in steps:
                 if not step.action.lower().startswith(self.skip):
-                    turns.append(act_turn(step.action, step.observation, step.score, chars))
+                    turns.append(act_turn(step.action, step.observation, step.score, chars,
+                                          self.cfg.condense))  # fmt: skip
+        start = flatten(trajectory.steps[0].look) if trajectory.steps else ""
         return Demo(trajectory.task_id, trajectory.variation,
-                    trajectory.task_description.strip(), tuple(turns), truncated=False)  # fmt: skip
+                    trajectory.task_description.strip(), tuple(turns), truncated=False,
+                    start=start)  # fmt: skip
 
     def _cut(self, demo: Demo) -> Demo:
         """The first demonstration, cut after ``max_steps`` actions."""
@@ -88,7 +93,8 @@ class TrajectoryDemos(TaskDemos[Demo]):
                     break
                 seen += 1
             turns.append(turn)
-        return Demo(demo.task_id, demo.variation, demo.task, tuple(turns), truncated=True)
+        return Demo(demo.task_id, demo.variation, demo.task, tuple(turns), truncated=True,
+                    start=demo.start)  # fmt: skip
 
 
 def demos_from_config(store: Path, prompt: Any) -> TrajectoryDemos:

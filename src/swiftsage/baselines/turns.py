@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
+from swiftsage.baselines.released import flatten
 from swiftsage.sage.memory import condense
 
 
@@ -23,8 +24,11 @@ class Turn:
     score: int = 0  # the score after the turn
 
 
-def act_turn(action: str, observation: str, score: int, chars: int) -> Turn:
-    return Turn(action=action, observation=condense(observation, chars), score=score)
+def act_turn(action: str, observation: str, score: int, chars: int, shorten: bool = True) -> Turn:
+    """An action's turn: its observation condensed to ``chars``, or (``shorten`` false)
+    whole, with newlines and tabs as spaces."""
+    text = condense(observation, chars) if shorten else flatten(observation)
+    return Turn(action=action, observation=text, score=score)
 
 
 def recent(turns: Sequence[Turn], max_steps: int | None) -> list[Turn]:
@@ -45,8 +49,9 @@ def recent(turns: Sequence[Turn], max_steps: int | None) -> list[Turn]:
 class TurnLog:
     """The current episode's turns, fed by the agent's ``observe`` and its thoughts."""
 
-    def __init__(self, observation_chars: int) -> None:
+    def __init__(self, observation_chars: int, shorten: bool = True) -> None:
         self.chars = observation_chars
+        self.shorten = shorten
         self.task_id = ""
         self.task = ""
         self.turns: list[Turn] = []
@@ -58,7 +63,7 @@ class TurnLog:
         self.actions = 0
 
     def executed(self, action: str, observation: str, score: int) -> None:
-        self.turns.append(act_turn(action, observation, score, self.chars))
+        self.turns.append(act_turn(action, observation, score, self.chars, self.shorten))
         self.actions += 1
 
     def think(self, thought: str) -> None:

@@ -11,7 +11,14 @@ from enum import StrEnum
 
 from hydra.core.config_store import ConfigStore
 
-from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
+from swiftsage.baselines.config import (
+    ReActPromptConfig,
+    ReActRulesConfig,
+    ReflexionRulesConfig,
+    SayCanPromptConfig,
+    SayCanRulesConfig,
+    SwiftOnlyRulesConfig,
+)
 from swiftsage.env.session import JAVA_OPTS
 from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
@@ -126,3 +133,8 @@ def register_schemas() -> None:
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
     store.store(group="prompt", name="react_schema", node=ReActPromptConfig)  # and Reflexion
+    # the baselines' rule presets (agent/rules/<agent>_paper, <agent>_original)
+    store.store(group="agent/rules", name="swift_only_schema", node=SwiftOnlyRulesConfig)
+    store.store(group="agent/rules", name="saycan_schema", node=SayCanRulesConfig)
+    store.store(group="agent/rules", name="react_schema", node=ReActRulesConfig)
+    store.store(group="agent/rules", name="reflexion_schema", node=ReflexionRulesConfig)

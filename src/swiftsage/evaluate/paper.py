@@ -1,7 +1,8 @@
 """The paper's published numbers, to print beside ours (Tables 1, 3 and 4 of SwiftSage).
 
 Table 1's baselines ran with a 100-step limit and SwiftSage with 300 (the original code);
-our runs use one limit for every agent, which the results table states.
+our runs use ``eval.step_limit`` unless the agent sets its own (the baselines' ``original``
+rule presets: 100), and the results table states the limit each run used.
 """
 
 from __future__ import annotations

@@ -104,7 +104,7 @@ def results_markdown(results: Results, *, step_limit: int, paper_row: str | None
         else "Paper: no published row."
     )
     lines = [
-        f"### {results.agent}: score per task (step limit {step_limit} for every agent)",
+        f"### {results.agent}: score per task (step limit {step_limit})",
         "",
         paper_note,
         "",

@@ -6,6 +6,7 @@ import logging
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -36,13 +37,29 @@ class EvalRun:
     plot: Path | None
 
 
+def agent_setting(cfg: DictConfig, key: str, default: Any) -> Any:
+    """``agent.<key>`` where the agent sets it (e.g. a baseline's released 100-step limit),
+    else ``default`` (``eval.step_limit``, ``env.resolve_ambiguity``)."""
+    value = cfg.agent.get(key)
+    return default if value is None else value
+
+
+def step_limit_of(cfg: DictConfig) -> int:
+    """The step limit the run's episodes get: ``agent.step_limit`` if set, else ``eval``'s."""
+    limit = agent_setting(cfg, "step_limit", cfg.eval.step_limit)
+    if not isinstance(limit, int) or limit < 1:
+        raise ConfigError(f"agent.step_limit must be an integer ≥ 1 or null, got {limit!r}")
+    return limit
+
+
 def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettings:
     """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident Swift."""
     e = cfg.eval
     batch = e.batch_swift
     if batch is None:
         batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
-    return EvalSettings(e.simplifications, e.step_limit, cfg.env.resolve_ambiguity,
+    ambiguity = agent_setting(cfg, "resolve_ambiguity", cfg.env.resolve_ambiguity)
+    return EvalSettings(e.simplifications, step_limit_of(cfg), ambiguity,
                         e.go_to_as_teleport, batch, e.swift_candidates)  # fmt: skip
 
 
@@ -93,7 +110,7 @@ def evaluate_agent(
     failed = [r for r in episode_log if r.status == "error" and r.key in wanted
               and r.key not in {f.key for f in records}]  # fmt: skip
     results = summarize([*records, *failed], cfg.agent.name, cfg.agent.paper_row)
-    table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
+    table = results_markdown(results, step_limit=step_limit_of(cfg), paper_row=cfg.agent.paper_row)
     (folder / "results.md").write_text(table)
     (folder / "results.csv").write_text(results_csv(results))
     plot = None

@@ -78,8 +78,9 @@ class LLM:
     """``complete(messages, **params) -> Completion``: text plus a :class:`CallRecord`.
 
     ``params`` override the configured ones for one call (``temperature``, ``max_tokens``
-    and any other ``litellm.completion`` argument). At temperature 0 a ``cache`` replays
-    identical calls; a ``budget`` refuses live calls once it is spent. Thread-safe.
+    and any other ``litellm.completion`` argument; with ``n`` > 1 every choice's text is in
+    ``Completion.texts``). At temperature 0 a ``cache`` replays identical one-answer calls;
+    a ``budget`` refuses live calls once it is spent. Thread-safe.
     """
 
     def __init__(
@@ -150,7 +151,7 @@ class LLM:
         messages = [dict(m) for m in messages]
         params = {**self.params, **params}
         key = None
-        if self.cache is not None and params.get("temperature", 0) == 0:
+        if self.cache is not None and params.get("temperature", 0) == 0 and params.get("n", 1) == 1:
             key = cache_key(self.model, messages, params)
             start = time.perf_counter()
             hit = self.cache.get(key)
@@ -172,6 +173,7 @@ class LLM:
         if not response.choices:
             raise LLMError(f"{self.model} answered with no choices")
         text = response.choices[0].message.content or ""
+        texts = tuple(choice.message.content or "" for choice in response.choices)
         usage = getattr(response, "usage", None)
         record = CallRecord(
             self.model,
@@ -197,7 +199,7 @@ class LLM:
                 text, record.prompt_tokens, record.completion_tokens, record.cost_usd
             )
             self.cache.put(key, self.model, stored)
-        return Completion(text, record)
+        return Completion(text, record, texts if len(texts) > 1 else ())
 
     def _call_with_retries(self, messages: list[dict], params: dict[str, Any]) -> tuple[Any, int]:
         litellm = load_litellm()

@@ -35,6 +35,7 @@ class LLMConfig:
     api_key_env: str | None = None  # the environment variable holding the key; null: none needed
     temperature: float = 0.0
     max_tokens: int = 1024  # completion tokens per call
+    context_tokens: int | None = None  # the model's context window, for prompts that cut to it
     timeout_s: float = 120.0
     params: dict[str, Any] = field(default_factory=dict)  # extra litellm.completion arguments
     retry: RetryConfig = field(default_factory=RetryConfig)

@@ -33,7 +33,9 @@ class CallRecord:
 
 @dataclass(frozen=True)
 class Completion:
-    """The assistant's text and the call's record."""
+    """The assistant's text and the call's record; ``texts``: every choice's text when the
+    call asked for several (``n``)."""
 
     text: str
     usage: CallRecord
+    texts: tuple[str, ...] = ()
