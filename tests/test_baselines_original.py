@@ -16,6 +16,7 @@ from swiftsage.agents.reflexion import ReflexionAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.agents.swift_only import SwiftOnlyAgent
 from swiftsage.baselines.rerank import SentenceReranker
+from swiftsage.baselines.transcript import token_counter
 from swiftsage.data.prepare import trajectory_store_dir
 from swiftsage.env.session import episode_seed
 from swiftsage.evaluate.episode import EpisodeSpec, StepRequest, start_episode, take_step
@@ -28,14 +29,14 @@ TRAJECTORIES = Path(__file__).parent / "data" / "trajectories"
 
 
 class Episode:
-    """Plays one real episode of task 4-2 (find a non-living thing), as the evaluator would."""
+    """Plays one real episode (4-2: find a non-living thing), as the evaluator would."""
 
-    def __init__(self, session, agent, candidates=None):
-        self.session, self.agent, self.candidates = session, agent, candidates
-        self.view = start_episode(session, EpisodeSpec("4-2", 225, "easy", 100))
-        task = get_task("4-2")
-        agent.reset(EpisodeInfo(task, 225, self.view.task_description, episode_seed(task, 225)),
-                    self.view)  # fmt: skip
+    def __init__(self, session, agent, task_id="4-2", variation=225):
+        self.session, self.agent = session, agent
+        self.view = start_episode(session, EpisodeSpec(task_id, variation, "easy", 100))
+        task = get_task(task_id)
+        seed = episode_seed(task, variation)
+        agent.reset(EpisodeInfo(task, variation, self.view.task_description, seed), self.view)
         agent.observe(self.view)
 
     def step(self, candidates=None):
@@ -192,6 +193,33 @@ def test_react_original_uncounted_thoughts_leave_the_rules_alone(
     decision = episode.step()
     assert decision.end_episode is None and decision.action == "teleport to kitchen"
     assert agent.recorded.actions == ["look around", "teleport to kitchen"]
+
+
+def test_react_original_cuts_the_example_then_the_episode_to_the_window(
+    session, compose_cfg, llm, llm_server
+):
+    from swiftsage.baselines.demos import demos_from_config
+
+    cfg, rules = _rules(compose_cfg, "react_gpt4", "llm=vllm", "llm.context_tokens=500")
+    demos = demos_from_config(TRAJECTORIES, cfg.prompt)
+    agent = ReActAgent(llm, cfg.prompt, demos, max_thoughts=None, think_turns_count=True,
+                       max_turns=200, **{**rules, "loop_stop": None})  # fmt: skip
+    episode = Episode(session, agent, task_id="2-1", variation=270)
+    example = demos.for_task("2-1")[0].turns
+    for _ in range(6):
+        llm_server.script(Reply("look around"))
+        episode.step()
+    prompts = [_prompt_of(r) for r in llm_server.requests]
+    count = token_counter("cl100k_base")
+    assert all(count(p) <= 500 - 60 for p in prompts)
+    assert agent.window.example_cut == len(example) and agent.window.episode_cut > 0
+    assert f"> {example[-1].action}" not in prompts[-1]  # the example's last turn went first
+    # the newest turn the prompt could show (the one before the last answer) stays
+    assert prompts[-1].endswith(agent.log.turns[-2].observation + "\n>")
+    cuts = [agent.window.episode_cut]
+    llm_server.script(Reply("look around"))
+    episode.step()
+    assert agent.window.episode_cut >= cuts[0]  # a cut is for good
 
 
 # -- Reflexion (F4) ---------------------------------------------------------------------------

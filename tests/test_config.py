@@ -87,3 +87,13 @@ def test_the_paper_protocol_is_the_default(compose_cfg):
 def test_a_command_line_choice_beats_the_experiments(compose_cfg):
     cfg = compose_cfg("+experiment=swiftsage_gpt4", "llm=claude", "model=swift_sw")
     assert cfg.llm.name == "claude" and cfg.model.name == "swift_sw"
+
+
+@pytest.mark.parametrize("option", options("agent/rules"))
+def test_every_agent_rules_preset_composes_and_builds(compose_cfg, option):
+    from hydra.utils import instantiate
+
+    agent = option.rsplit("_", 1)[0]  # swift_only_original -> swift_only
+    cfg = compose_cfg(f"agent={agent}", f"agent/rules={option}")
+    assert cfg.agent.name == agent and cfg.agent.rules.name == option
+    assert callable(instantiate(cfg.agent.build))
