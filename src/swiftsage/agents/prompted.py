@@ -123,8 +123,10 @@ class PromptedAgent(NoSwift):
                 return answers, usage
         return [""], usage
 
-    def ground_released(self, predictions: list[str], view: EnvView, embed: Embed | None = None
-                        ) -> Grounded:  # fmt: skip
+    def ground_released(
+        self, predictions: list[str], view: EnvView, embed: Embed | None = None
+    ) -> Grounded:
         """F0 on the current view, with the validity test of every agent."""
-        state = (view.look, view.inventory, view.valid_actions or ())
-        return self.recorded.ground(predictions, state, lambda a: is_valid(a, view), embed)
+        rules = self.recorded.filter(view.look, view.inventory)
+        valid = view.valid_actions or ()
+        return rules.ground(predictions, valid, lambda action: is_valid(action, view), embed)

@@ -106,16 +106,14 @@ class SwiftOnlyAgent:
     def _released(self, view: EnvView, candidates: list[str]) -> Decision:
         """F1: the released grounding of Swift's candidates (F0, without SentenceBERT)."""
         rules = self.recorded.filter(view.look, view.inventory)
-        grounding = self.recorded.ground(
-            candidates, (view.look, view.inventory, view.valid_actions or ()),
-            lambda a: is_valid(a, view),
-        )  # fmt: skip
+
+        def valid(action: str) -> bool:
+            return is_valid(action, view)
+
+        grounded = rules.ground(candidates, view.valid_actions or (), valid)
         info: dict[str, Any] = {
-            "valid": grounding.how.startswith("prediction"),
-            "candidates_valid": [
-                rules.accepts(rewrite(c, rules.cfg), lambda a: is_valid(a, view))
-                for c in candidates
-            ],
-            "grounding": grounding.how,
+            "valid": grounded.how.startswith("prediction"),
+            "candidates_valid": [rules.accepts(rewrite(c, rules.cfg), valid) for c in candidates],
+            "grounding": grounded.how,
         }
-        return Decision(grounding.action or self.fallback_action, "swift", info=info)
+        return Decision(grounded.action or self.fallback_action, "swift", info=info)

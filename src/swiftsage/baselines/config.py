@@ -35,6 +35,7 @@ class ReleasedGroundingConfig:
     top_k: int = 5
     exclude_recent: int = 3  # the last N recorded actions are never chosen (0: off)
     open_doors: bool = True  # add ``open door to <room>`` for every room
+    unfocusable: list[str] = field(default_factory=lambda: ["agent", "air"])  # and every room
     door_filter: bool = True  # drop actions naming a door without "open"
     focus_filter: bool = True  # keep ``focus on X`` only when each word of X is in look+inventory
     focus_filter_ignored: list[str] = field(default_factory=lambda: ["focus", "on", "in", "to"])

@@ -61,9 +61,9 @@ class CandidateFilter:
         if action in self.recent:
             return "recent"
         if action.startswith("focus on ") and action.removeprefix("focus on ") in (
-            "agent", "air", *ROOMS,
+            *self.cfg.unfocusable, *ROOMS,
         ):  # fmt: skip
-            return "focus on agent, air or a room"
+            return "focus on an unfocusable thing or a room"
         if self.cfg.door_filter and "door" in action and "open" not in action:
             return "door"
         if self.cfg.focus_filter and action.startswith("focus on") and not self._focus_seen(action):
@@ -83,6 +83,20 @@ class CandidateFilter:
     def accepts(self, action: str, is_valid: Callable[[str], bool]) -> bool:
         """``action`` is in V': valid (or an addition) and not filtered out."""
         return self.excluded(action) is None and (action in self.additions or is_valid(action))
+
+    def ground(
+        self,
+        predictions: Sequence[str],
+        valid: Sequence[str],
+        is_valid: Callable[[str], bool],
+        embed: Embed | None = None,
+    ) -> Grounded:
+        """F0 over V' built from the simulator's ``valid`` list."""
+
+        def accept(action: str) -> bool:
+            return self.accepts(action, is_valid)
+
+        return ground_released(predictions, self.candidates(valid), accept, self.cfg, embed)
 
 
 @dataclass(frozen=True)
@@ -194,21 +208,7 @@ class RecordedActions:
         return f"loop: the last {rule.window} recorded actions hold {rule.distinct} strings"
 
     def filter(self, look: str, inventory: str) -> CandidateFilter:
+        """The released V' rules in the state (``look``, ``inventory``) after these actions."""
         if self.grounding is None:
             raise ValueError("no released grounding is configured")
         return CandidateFilter.of(self.grounding, self.actions, look, inventory)
-
-    def ground(
-        self,
-        predictions: Sequence[str],
-        view: tuple[str, str, Sequence[str]],
-        is_valid: Callable[[str], bool],
-        embed: Embed | None = None,
-    ) -> Grounded:
-        """F0 on ``view`` = (look, inventory, valid actions)."""
-        look, inventory, valid = view
-        rules = self.filter(look, inventory)
-        return ground_released(
-            predictions, rules.candidates(valid), lambda a: rules.accepts(a, is_valid),
-            rules.cfg, embed,
-        )  # fmt: skip
