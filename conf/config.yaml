@@ -13,6 +13,7 @@ defaults:
   - agent: swiftsage       # who plays: swiftsage, swift_only, oracle, random, baselines
   - eval: test10           # which episodes: the paper's 270 test episodes
   - switch: paper          # when SwiftSage hands over from Swift to Sage
+  - explorer: default      # explorer.html: failure-tag rules, module colours
 
 paths:
   # artifacts are named by a hash of the config that made them and reused across runs

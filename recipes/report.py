@@ -7,7 +7,8 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.report import render_report
+from swiftsage.evaluate.explorer import write_index
+from swiftsage.evaluate.report import find_runs, render_report
 
 
 def report(
@@ -27,5 +28,10 @@ def report(
         raise ConfigError(f"no finished episodes found under {source}")
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "report.md").write_text(table)
+    if cfg.explorer.enabled:
+        folders = [Path(r) for r in runs] if runs else find_runs(source, eval_name)
+        title = f"Evaluation {eval_name or 'runs'}: trajectory explorer"
+        page = write_index(output_dir / "explorer.html", folders, cfg.explorer, title)
+        print(f"explorer: {page}")
     print(table)
     return table

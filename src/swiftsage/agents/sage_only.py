@@ -14,9 +14,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
-from swiftsage.agents.swift_only import is_valid
+from swiftsage.agents.swift_only import ground_buffered, is_valid
 from swiftsage.env.records import StepRecord
-from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.evaluate.episode import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 
@@ -65,7 +65,8 @@ class SageOnlyAgent(NoSwift):
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
         skipped = self._prune(view)
         if self.buffer:
-            return Decision(ground_go_to(self.buffer.popleft(), view), "sage")
+            action, event = ground_buffered(self.buffer.popleft(), view)
+            return Decision(action, "sage", info=event)
         state = SageState(self.task_id, self.task, tuple(self.steps), view.look, view.inventory)
         plan = self.sage.plan(state)
         grounding = self.sage.ground(state, plan)
@@ -74,8 +75,11 @@ class SageOnlyAgent(NoSwift):
         skipped += self._prune(view)
         calls = (plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage))
         info: dict[str, Any] = {"sage_call": True, "buffer": len(grounding.actions),
-                                "dropped": len(grounding.dropped), "skipped": skipped}  # fmt: skip
+                                "dropped": len(grounding.dropped), "skipped": skipped,
+                                "plan": plan.text,
+                                "buffer_actions": list(grounding.actions)}  # fmt: skip
         if not self.buffer:
             info["fallback"] = True
             return Decision(self.fallback_action, "sage", calls, info)
-        return Decision(ground_go_to(self.buffer.popleft(), view), "sage", calls, info)
+        action, event = ground_buffered(self.buffer.popleft(), view)
+        return Decision(action, "sage", calls, info | event)

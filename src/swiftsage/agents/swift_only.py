@@ -21,6 +21,15 @@ def is_valid(action: str, view: EnvView) -> bool:
     return action in valid or ground_go_to(action, view) in valid
 
 
+def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
+    """A buffered Sage action as sent (see :func:`ground_go_to`), with its ``buffer_event``
+    (``ran``, or ``repaired`` and ``buffer_from`` when grounding changed it)."""
+    action = ground_go_to(entry, view)
+    if action == entry:
+        return action, {"buffer_event": "ran"}
+    return action, {"buffer_event": "repaired", "buffer_from": entry}
+
+
 class SwiftHistory:
     """The executed steps of the current episode, as Swift's context needs them."""
 
@@ -71,6 +80,9 @@ class SwiftOnlyAgent:
         avoid = self.history.last_action if self.avoid_repeats else None
         choice = best_candidate(candidates, view, avoid)
         fallback = next((c for c in candidates if c != avoid), candidates[0] if candidates else "")
+        valid = [is_valid(c, view) for c in candidates]
         return Decision(
-            choice or fallback or "look around", "swift", info={"valid": choice is not None}
+            choice or fallback or "look around",
+            "swift",
+            info={"valid": choice is not None, "candidates_valid": valid},
         )

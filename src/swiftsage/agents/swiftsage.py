@@ -16,8 +16,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate, is_valid
-from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.agents.swift_only import (
+    ContextFn,
+    SwiftHistory,
+    best_candidate,
+    ground_buffered,
+    is_valid,
+)
+from swiftsage.evaluate.episode import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 
@@ -37,6 +43,7 @@ class SwiftSageAgent:
         self.failures = 0
         self.sage_has_run = False
         self._last_from_buffer = False
+        self._dropped: list[str] = []  # buffered actions removed since the last decision
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
         self.history.start(episode, view)
@@ -45,6 +52,7 @@ class SwiftSageAgent:
         self.failures = 0
         self.sage_has_run = False
         self._last_from_buffer = False
+        self._dropped = []
 
     # -- switch conditions -------------------------------------------------------------
 
@@ -66,10 +74,11 @@ class SwiftSageAgent:
         skipped = 0
         limit = self.switch.max_buffer_failures
         while self.buffer and self.failures < limit and not is_valid(self.buffer[0], view):
-            self.buffer.popleft()
+            self._dropped.append(self.buffer.popleft())
             skipped += 1
             self.failures += 1
         if self.failures >= limit:
+            self._dropped += self.buffer
             self.buffer.clear()
         if not self.buffer:
             self.failures = 0
@@ -84,14 +93,16 @@ class SwiftSageAgent:
         choice = best_candidate(candidates, view, self.history.last_action)
         reason = self._reason_to_switch(view, choice)
         self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
+        valid = {"candidates_valid": [is_valid(c, view) for c in candidates]}
         if reason is None:
-            return Decision(choice, "swift")
+            return Decision(choice, "swift", info=self._with_dropped(valid))
         calls, info = self._call_sage(view, reason)
         info["skipped"] = self._prune(view)
         if self.buffer:
-            return Decision(self._pop(view).action, "sage", calls, info)
+            popped = self._pop(view)
+            return Decision(popped.action, "sage", calls, {**info, **valid, **popped.info})
         # Sage gave nothing usable now: Swift's valid choice, or a free look around
-        return Decision(choice or "look around", "swift", calls, info)
+        return Decision(choice or "look around", "swift", calls, self._with_dropped(info | valid))
 
     def _reason_to_switch(self, view: EnvView, choice: str | None) -> str | None:
         last = view.step
@@ -116,9 +127,16 @@ class SwiftSageAgent:
         self.failures = 0
         calls = (plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage))
         info = {"sage_call": True, "reason": reason, "buffer": len(grounding.actions),
-                "dropped": len(grounding.dropped)}  # fmt: skip
+                "dropped": len(grounding.dropped), "switch_reason": reason, "plan": plan.text,
+                "buffer_actions": list(grounding.actions)}  # fmt: skip
         return calls, info
 
     def _pop(self, view: EnvView) -> Decision:
         self._last_from_buffer = True
-        return Decision(ground_go_to(self.buffer.popleft(), view), "sage")
+        action, info = ground_buffered(self.buffer.popleft(), view)
+        return Decision(action, "sage", info=self._with_dropped(info))
+
+    def _with_dropped(self, info: dict) -> dict:
+        """``info`` with the buffered actions removed since the last decision, if any."""
+        dropped, self._dropped = self._dropped, []
+        return {**info, "buffer_dropped": dropped} if dropped else info

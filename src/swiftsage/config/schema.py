@@ -115,6 +115,24 @@ class SwitchConfig:
     )
 
 
+@dataclass
+class ExplorerConfig:
+    """The trajectory explorer: its failure-tag rules (README, "Trajectory explorer")."""
+
+    name: str = "default"
+    enabled: bool = True  # write explorer.html beside every run's results.md
+    loop_max_period: int = 2  # a loop is a cycle of 1..N executed actions ...
+    loop_min_repeats: int = 3  # ... played this many times in a row without reward
+    invalid_streak: int = 3  # this many rejected actions in a row
+    invalid_phrases: list[str] = field(
+        default_factory=lambda: ["No known action matches that input."]
+    )
+    budget_phrases: list[str] = field(default_factory=lambda: ["BudgetExceeded", "budget"])
+    module_colours: dict[str, str] = field(
+        default_factory=lambda: {"swift": "#2563eb", "sage": "#ea580c", "oracle": "#16a34a"}
+    )
+
+
 def register_schemas() -> None:
     """Make each schema available to its group's YAML options as ``schema``."""
     store = ConfigStore.instance()
@@ -122,6 +140,7 @@ def register_schemas() -> None:
     store.store(group="data", name="schema", node=DataConfig)
     store.store(group="eval", name="schema", node=EvalConfig)
     store.store(group="switch", name="schema", node=SwitchConfig)
+    store.store(group="explorer", name="schema", node=ExplorerConfig)
     store.store(group="llm", name="schema", node=LLMConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)

@@ -221,6 +221,7 @@ class Evaluator:
         except BudgetExceeded as err:
             summary.stopped = str(err)
             log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+            self._finish(episode, summary, bar, scores, error=f"BudgetExceeded: {err}")
         except Exception:
             self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
         del running[index]
@@ -265,6 +266,7 @@ class Evaluator:
             except BudgetExceeded as err:
                 summary.stopped = str(err)
                 log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+                self._finish(episode, summary, bar, scores, error=f"BudgetExceeded: {err}")
                 del running[index]
                 continue
             except Exception:
@@ -346,6 +348,14 @@ def _step_log(episode: _Episode, view: EnvView) -> StepLog:
         reward=view.step.reward if view.step else 0,
         module=decision.module,
         llm_calls=tuple(decision.llm_calls),
-        info=dict(decision.info),
+        info={**decision.info, **_ambiguity(view)},
         candidates=episode.candidates,
     )
+
+
+def _ambiguity(view: EnvView) -> dict[str, str]:
+    """The simulator's "Ambiguous request" prompt and the answer sent, when there was one."""
+    step = view.step
+    if step is None or step.ambiguity is None:
+        return {}
+    return {"ambiguity": step.ambiguity, "ambiguity_choice": step.ambiguity_choice or ""}

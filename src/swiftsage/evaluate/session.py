@@ -13,6 +13,7 @@ from swiftsage.agents.base import Agent
 from swiftsage.data.collect import describe_task
 from swiftsage.env import EnvPool, JvmOptions
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.explorer import oracle_runs, write_explorer
 from swiftsage.evaluate.plots import plot_trajectories
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
 from swiftsage.evaluate.results import Results, results_csv, results_markdown, summarize
@@ -96,6 +97,8 @@ def evaluate_agent(
     table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
     (folder / "results.md").write_text(table)
     (folder / "results.csv").write_text(results_csv(results))
+    if cfg.explorer.enabled:
+        write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
     plot = None
     if cfg.eval.plot and records:
         runs = {cfg.agent.name: records}

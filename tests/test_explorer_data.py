@@ -1,0 +1,138 @@
+"""The explorer page's data: step views (convention keys and older records), buffer fates,
+summaries, packing, and the page file itself."""
+
+from __future__ import annotations
+
+import json
+import re
+
+from omegaconf import OmegaConf
+
+from swiftsage.config.schema import ExplorerConfig
+from swiftsage.evaluate.explorer import write_explorer
+from swiftsage.evaluate.explorer.data import (
+    episode_detail,
+    episode_summary,
+    representative,
+    step_view,
+    unpack,
+)
+from swiftsage.evaluate.explorer.page import PLACEHOLDER
+from swiftsage.evaluate.explorer.tags import TagRules
+from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, TrialRecord
+
+CALL = {"model": "m", "prompt_tokens": 900, "completion_tokens": 20, "latency_s": 0.1,
+        "cost_usd": 0.002, "cached": False, "attempts": 1}  # fmt: skip
+
+
+def swift(action, valid, score=0, reward=0):
+    cands = ("open door", action)
+    return StepLog(action, action, "ok", score, reward, "swift",
+                   info={"candidates_valid": valid}, candidates=cands)  # fmt: skip
+
+
+def sage_call():
+    info = {"sage_call": True, "reason": "stuck", "switch_reason": "stuck", "buffer": 3,
+            "dropped": 0, "skipped": 0, "plan": "A1: find the bowl.",
+            "buffer_actions": ["go to kitchen", "look at bowl", "pick up bowl"],
+            "buffer_event": "repaired", "buffer_from": "go to kitchen"}  # fmt: skip
+    return StepLog("teleport to kitchen", "teleport to kitchen", "You teleport to the kitchen.",
+                   8, 8, "sage", (CALL, CALL), info)  # fmt: skip
+
+
+def buffered(action, **info):
+    return StepLog(action, action, "ok", 8, 0, "sage", info={"buffer_event": "ran", **info})
+
+
+def episode(steps, **extra):
+    return EpisodeRecord("4-2", 3, "swiftsage", "h", "finished", steps[-1].score, tuple(steps),
+                         **extra)  # fmt: skip
+
+
+def test_a_step_view_reads_the_convention_keys():
+    view = step_view(swift("go to hallway", [False, True]), trial=0)
+    assert view["candidates"] == [["open door", False], ["go to hallway", True]]
+    call = step_view(sage_call(), trial=0)
+    assert call["switch_reason"] == "stuck" and call["plan"] == "A1: find the bowl."
+    assert call["buffer"] == ["go to kitchen", "look at bowl", "pick up bowl"]
+    assert (call["buffer_event"], call["buffer_from"]) == ("repaired", "go to kitchen")
+    assert [c["prompt_tokens"] for c in call["calls"]] == [900, 900]
+    assert call["other"] == {}
+
+
+def test_older_records_fall_back_gracefully():
+    old_call = StepLog("teleport to kitchen", "teleport to kitchen", "ok", 8, 8, "sage", (CALL,),
+                       {"sage_call": True, "reason": "invalid", "buffer": 2, "dropped": 0})  # fmt: skip
+    view = step_view(old_call, trial=0)
+    assert view["switch_reason"] == "invalid" and view["buffer"] is None
+    assert view["buffer_size"] == 2 and view["plan"] is None
+    old_buffered = StepLog("look at bowl", "look at bowl", "a bowl", 8, 0, "sage")
+    assert step_view(old_buffered, trial=0)["buffer_event"] == "ran"
+    old_swift = StepLog("go to hallway", "go to hallway", "ok", 0, 0, "swift",
+                        info={"valid": True}, candidates=("open door", "go to hallway"))  # fmt: skip
+    assert step_view(old_swift, 0)["candidates"] == [["open door", False], ["go to hallway", True]]
+    baseline = StepLog("look around", "look around", "ok", 0, 0, "react",
+                       info={"generated": "look arund", "edit_distance": 1})  # fmt: skip
+    assert step_view(baseline, 0)["other"] == {"generated": "look arund", "edit_distance": 1}
+    assert step_view(baseline, 0)["candidates"] == []
+
+
+def test_the_buffer_fates_follow_the_steps_after_the_call():
+    steps = [
+        swift("go to hallway", [False, True]),
+        sage_call(),  # ran "go to kitchen" repaired as teleport
+        buffered("look at bowl"),
+        StepLog("inventory", "inventory", "ok", 8, 0, "swift",
+                info={"buffer_dropped": ["pick up bowl"]}),  # fmt: skip
+    ]
+    detail = episode_detail(episode(steps))
+    fates = detail["steps"][1]["buffer_fates"]
+    assert fates == [["go to kitchen", "repaired", 2], ["look at bowl", "ran", 3],
+                     ["pick up bowl", "dropped", 4]]  # fmt: skip
+    cut = episode_detail(episode(steps[:2]))
+    assert cut["steps"][1]["buffer_fates"][2] == ["pick up bowl", "unused", None]
+
+
+def test_trials_and_the_summary():
+    steps = [swift("go to hallway", [True, True], 0), sage_call(), buffered("look at bowl")]
+    rec = episode(steps, trials=(TrialRecord(0, 1, (CALL,), {"reflection": "go faster"}),
+                                 TrialRecord(8, 2)))  # fmt: skip
+    detail = episode_detail(rec)
+    assert [s["trial"] for s in detail["steps"]] == [0, 1, 1]
+    assert detail["trials"][0]["reflection"] == "go faster"
+    summary = episode_summary(rec, TagRules(step_limit=300))
+    assert summary["modules"] == {"swift": 1, "sage": 2} and summary["mix"] == "sage+swift"
+    assert summary["tokens"] == 3 * 920 and summary["cost_usd"] == 0.006
+    assert (summary["length_class"], summary["steps"], summary["tags"]) == ("S", 3, [])
+
+
+def test_one_record_per_episode_prefers_the_finished_one():
+    ok = episode([swift("go to hallway", [True, True])])
+    err = EpisodeRecord("4-2", 3, "swiftsage", "h", "error", 0, (), error="boom")
+    other = EpisodeRecord("1-1", 0, "swiftsage", "h", "error", 0, (), error="boom")
+    assert representative([err, ok, err]) == [ok]
+    chosen = representative([err, ok, err, other])
+    assert [(r.task_id, r.status) for r in chosen] == [("1-1", "error"), ("4-2", "finished")]
+
+
+def test_the_page_embeds_every_episode_and_escapes_markup(tmp_path):
+    folder = tmp_path / "runs" / "swiftsage" / "abcdef123456"
+    folder.mkdir(parents=True)
+    (folder / "config.yaml").write_text(
+        OmegaConf.to_yaml({"agent": {"name": "swiftsage"}, "eval": {"step_limit": 300}})
+    )
+    hostile = StepLog("look around", "look around", "a </script><b>room</b>", 0, 0, "swift")
+    log = EpisodeLog(folder / "episodes.jsonl")
+    log.append(episode([swift("go to hallway", [True, True]), hostile]))
+    log.append(EpisodeRecord("7-1", 2, "swiftsage", "h", "error", 0, (), error="E: </script>"))
+    page = write_explorer(folder, OmegaConf.structured(ExplorerConfig)).read_text()
+    assert page.count("</script>") == 2 and PLACEHOLDER not in page
+    payload = re.search(r'id="explorer-data" type="application/json">(.*?)</script>', page, re.S)
+    data = json.loads(payload.group(1))
+    [run] = data["runs"]
+    assert run["label"] == "swiftsage@abcdef" and run["step_limit"] == 300
+    ep, failed = run["episodes"]
+    assert failed["tags"] == [{"name": "error", "step": None, "detail": "E: </script>"}]
+    steps = unpack(ep["detail"])["steps"]
+    assert steps[1]["observation"] == "a </script><b>room</b>"
+    assert data["colours"]["swift"] == "#2563eb" and "loop" in data["tag_labels"]
