@@ -24,8 +24,13 @@ def rgb(hex_colour: str) -> str:
 def quickstart_runs(tiny_stack, compose_cfg, tmp_path_factory):
     """``(outputs, cfg, oracle run, swiftsage run)``: both on 4-2 and 7-1, one variation each."""
     outputs = tmp_path_factory.mktemp("explorer-outputs")
-    common = ["recipe=evaluate", "eval=smoke", "eval.variations_per_task=1",
-              "eval.step_limit=12", f"paths.outputs={outputs}"]  # fmt: skip
+    common = [
+        "recipe=evaluate",
+        "eval=smoke",
+        "eval.variations_per_task=1",
+        "eval.step_limit=12",
+        f"paths.outputs={outputs}",
+    ]
     oracle = evaluate(compose_cfg(*common, "agent=oracle", "progress=false"), outputs / "o")
 
     def respond(body):
@@ -36,9 +41,14 @@ def quickstart_runs(tiny_stack, compose_cfg, tmp_path_factory):
     with ScriptedLLMServer() as server:
         server.responder = respond
         cfg = compose_cfg(
-            *tiny_stack, *common, "agent=swiftsage", "llm=vllm", "llm.model=openai/scripted",
-            f"llm.api_base={server.base_url}", "llm.retry.max_retries=0",
-        )  # fmt: skip
+            *tiny_stack,
+            *common,
+            "agent=swiftsage",
+            "llm=vllm",
+            "llm.model=openai/scripted",
+            f"llm.api_base={server.base_url}",
+            "llm.retry.max_retries=0",
+        )
         swiftsage = evaluate(cfg, outputs / "s")
     return outputs, cfg, oracle, swiftsage
 

@@ -21,23 +21,54 @@ from swiftsage.evaluate.explorer.page import PLACEHOLDER
 from swiftsage.evaluate.explorer.tags import TagRules
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, TrialRecord
 
-CALL = {"model": "m", "prompt_tokens": 900, "completion_tokens": 20, "latency_s": 0.1,
-        "cost_usd": 0.002, "cached": False, "attempts": 1}  # fmt: skip
+CALL = {
+    "model": "m",
+    "prompt_tokens": 900,
+    "completion_tokens": 20,
+    "latency_s": 0.1,
+    "cost_usd": 0.002,
+    "cached": False,
+    "attempts": 1,
+}
 
 
 def swift(action, valid, score=0, reward=0):
     cands = ("open door", action)
-    return StepLog(action, action, "ok", score, reward, "swift",
-                   info={"candidates_valid": valid}, candidates=cands)  # fmt: skip
+    return StepLog(
+        action,
+        action,
+        "ok",
+        score,
+        reward,
+        "swift",
+        info={"candidates_valid": valid},
+        candidates=cands,
+    )
 
 
 def sage_call():
-    info = {"sage_call": True, "reason": "stuck", "switch_reason": "stuck", "buffer": 3,
-            "dropped": 0, "skipped": 0, "plan": "A1: find the bowl.",
-            "buffer_actions": ["go to kitchen", "look at bowl", "pick up bowl"],
-            "buffer_event": "repaired", "buffer_from": "go to kitchen"}  # fmt: skip
-    return StepLog("teleport to kitchen", "teleport to kitchen", "You teleport to the kitchen.",
-                   8, 8, "sage", (CALL, CALL), info)  # fmt: skip
+    info = {
+        "sage_call": True,
+        "reason": "stuck",
+        "switch_reason": "stuck",
+        "buffer": 3,
+        "dropped": 0,
+        "skipped": 0,
+        "plan": "A1: find the bowl.",
+        "buffer_actions": ["go to kitchen", "look at bowl", "pick up bowl"],
+        "buffer_event": "repaired",
+        "buffer_from": "go to kitchen",
+    }
+    return StepLog(
+        "teleport to kitchen",
+        "teleport to kitchen",
+        "You teleport to the kitchen.",
+        8,
+        8,
+        "sage",
+        (CALL, CALL),
+        info,
+    )
 
 
 def buffered(action, **info):
@@ -45,8 +76,9 @@ def buffered(action, **info):
 
 
 def episode(steps, **extra):
-    return EpisodeRecord("4-2", 3, "swiftsage", "h", "finished", steps[-1].score, tuple(steps),
-                         **extra)  # fmt: skip
+    return EpisodeRecord(
+        "4-2", 3, "swiftsage", "h", "finished", steps[-1].score, tuple(steps), **extra
+    )
 
 
 def test_a_step_view_reads_the_convention_keys():
@@ -61,18 +93,41 @@ def test_a_step_view_reads_the_convention_keys():
 
 
 def test_older_records_fall_back_gracefully():
-    old_call = StepLog("teleport to kitchen", "teleport to kitchen", "ok", 8, 8, "sage", (CALL,),
-                       {"sage_call": True, "reason": "invalid", "buffer": 2, "dropped": 0})  # fmt: skip
+    old_call = StepLog(
+        "teleport to kitchen",
+        "teleport to kitchen",
+        "ok",
+        8,
+        8,
+        "sage",
+        (CALL,),
+        {"sage_call": True, "reason": "invalid", "buffer": 2, "dropped": 0},
+    )
     view = step_view(old_call, trial=0)
     assert view["switch_reason"] == "invalid" and view["buffer"] is None
     assert view["buffer_size"] == 2 and view["plan"] is None
     old_buffered = StepLog("look at bowl", "look at bowl", "a bowl", 8, 0, "sage")
     assert step_view(old_buffered, trial=0)["buffer_event"] == "ran"
-    old_swift = StepLog("go to hallway", "go to hallway", "ok", 0, 0, "swift",
-                        info={"valid": True}, candidates=("open door", "go to hallway"))  # fmt: skip
+    old_swift = StepLog(
+        "go to hallway",
+        "go to hallway",
+        "ok",
+        0,
+        0,
+        "swift",
+        info={"valid": True},
+        candidates=("open door", "go to hallway"),
+    )
     assert step_view(old_swift, 0)["candidates"] == [["open door", False], ["go to hallway", True]]
-    baseline = StepLog("look around", "look around", "ok", 0, 0, "react",
-                       info={"generated": "look arund", "edit_distance": 1})  # fmt: skip
+    baseline = StepLog(
+        "look around",
+        "look around",
+        "ok",
+        0,
+        0,
+        "react",
+        info={"generated": "look arund", "edit_distance": 1},
+    )
     assert step_view(baseline, 0)["other"] == {"generated": "look arund", "edit_distance": 1}
     assert step_view(baseline, 0)["candidates"] == []
 
@@ -82,21 +137,26 @@ def test_the_buffer_fates_follow_the_steps_after_the_call():
         swift("go to hallway", [False, True]),
         sage_call(),  # ran "go to kitchen" repaired as teleport
         buffered("look at bowl"),
-        StepLog("inventory", "inventory", "ok", 8, 0, "swift",
-                info={"buffer_dropped": ["pick up bowl"]}),  # fmt: skip
+        StepLog(
+            "inventory", "inventory", "ok", 8, 0, "swift", info={"buffer_dropped": ["pick up bowl"]}
+        ),
     ]
     detail = episode_detail(episode(steps))
     fates = detail["steps"][1]["buffer_fates"]
-    assert fates == [["go to kitchen", "repaired", 2], ["look at bowl", "ran", 3],
-                     ["pick up bowl", "dropped", 4]]  # fmt: skip
+    assert fates == [
+        ["go to kitchen", "repaired", 2],
+        ["look at bowl", "ran", 3],
+        ["pick up bowl", "dropped", 4],
+    ]
     cut = episode_detail(episode(steps[:2]))
     assert cut["steps"][1]["buffer_fates"][2] == ["pick up bowl", "unused", None]
 
 
 def test_trials_and_the_summary():
     steps = [swift("go to hallway", [True, True], 0), sage_call(), buffered("look at bowl")]
-    rec = episode(steps, trials=(TrialRecord(0, 1, (CALL,), {"reflection": "go faster"}),
-                                 TrialRecord(8, 2)))  # fmt: skip
+    rec = episode(
+        steps, trials=(TrialRecord(0, 1, (CALL,), {"reflection": "go faster"}), TrialRecord(8, 2))
+    )
     detail = episode_detail(rec)
     assert [s["trial"] for s in detail["steps"]] == [0, 1, 1]
     assert detail["trials"][0]["reflection"] == "go faster"
