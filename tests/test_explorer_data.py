@@ -89,7 +89,7 @@ def test_a_step_view_reads_the_convention_keys():
     assert call["buffer"] == ["go to kitchen", "look at bowl", "pick up bowl"]
     assert (call["buffer_event"], call["buffer_from"]) == ("repaired", "go to kitchen")
     assert [c["prompt_tokens"] for c in call["calls"]] == [900, 900]
-    assert call["other"] == {}
+    assert "other" not in call and "executed" not in call  # empty, and the same as the action
 
 
 def test_older_records_fall_back_gracefully():
@@ -104,8 +104,9 @@ def test_older_records_fall_back_gracefully():
         {"sage_call": True, "reason": "invalid", "buffer": 2, "dropped": 0},
     )
     view = step_view(old_call, trial=0)
-    assert view["switch_reason"] == "invalid" and view["buffer"] is None
-    assert view["buffer_size"] == 2 and view["plan"] is None
+    assert view["switch_reason"] == "invalid" and "buffer" not in view
+    assert view["buffer_size"] == 2 and "plan" not in view
+    assert (view["score"], view["reward"], view["trial"]) == (8, 8, 0)
     old_buffered = StepLog("look at bowl", "look at bowl", "a bowl", 8, 0, "sage")
     assert step_view(old_buffered, trial=0)["buffer_event"] == "ran"
     old_swift = StepLog(
@@ -129,7 +130,8 @@ def test_older_records_fall_back_gracefully():
         info={"generated": "look arund", "edit_distance": 1},
     )
     assert step_view(baseline, 0)["other"] == {"generated": "look arund", "edit_distance": 1}
-    assert step_view(baseline, 0)["candidates"] == []
+    assert "candidates" not in step_view(baseline, 0)
+    assert step_view(baseline, 0)["score"] == 0
 
 
 def test_the_buffer_fates_follow_the_steps_after_the_call():

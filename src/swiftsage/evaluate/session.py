@@ -97,8 +97,6 @@ def evaluate_agent(
     table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
     (folder / "results.md").write_text(table)
     (folder / "results.csv").write_text(results_csv(results))
-    if cfg.explorer.enabled:
-        write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
     plot = None
     if cfg.eval.plot and records:
         runs = {cfg.agent.name: records}
@@ -108,6 +106,8 @@ def evaluate_agent(
         plot = plot_trajectories(runs, folder / "trajectories.png")
     if tracker is not None:
         tracker.finish(results, records, plot, episode_log.path)
+    if cfg.explorer.enabled:
+        write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
     return EvalRun(folder, summary, results, table, plot)
 
 

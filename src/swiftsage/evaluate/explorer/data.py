@@ -46,8 +46,21 @@ def _buffer_event(step: StepLog) -> str | None:
     return None
 
 
+def _compact(view: dict[str, Any]) -> dict[str, Any]:
+    """``view`` without its empty fields (``None``, ``False``, empty) and with ``executed``
+    only where it differs from ``action``: the page fills them back in."""
+    if view["executed"] == view["action"]:
+        del view["executed"]
+    empty = (None, False)
+    return {
+        k: v
+        for k, v in view.items()
+        if not (any(v is e for e in empty) or (isinstance(v, list | dict | str) and not v))
+    }
+
+
 def step_view(step: StepLog, trial: int) -> dict[str, Any]:
-    """What the step table shows of one step."""
+    """What the step table shows of one step (empty fields left out, see :func:`_compact`)."""
     info = step.info
     valid = info.get("candidates_valid")
     if valid is None and "valid" in info and step.candidates:  # Swift-only's older flag
@@ -57,28 +70,30 @@ def step_view(step: StepLog, trial: int) -> dict[str, Any]:
         for i, text in enumerate(step.candidates)
     ]
     buffer = info.get("buffer_actions")
-    return {
-        "action": step.action,
-        "executed": step.executed,
-        "observation": step.observation,
-        "score": step.score,
-        "reward": step.reward,
-        "module": step.module,
-        "trial": trial,
-        "candidates": candidates,
-        "sage_call": bool(info.get("sage_call")),
-        "switch_reason": info.get("switch_reason", info.get("reason")),
-        "plan": info.get("plan"),
-        "buffer": list(buffer) if buffer is not None else None,
-        "buffer_size": len(buffer) if buffer is not None else info.get("buffer"),
-        "buffer_event": _buffer_event(step),
-        "buffer_from": info.get("buffer_from"),
-        "buffer_dropped": list(info.get("buffer_dropped", ())),
-        "ambiguity": info.get("ambiguity"),
-        "ambiguity_choice": info.get("ambiguity_choice"),
-        "calls": [_call_view(c) for c in step.llm_calls],
-        "other": {k: v for k, v in info.items() if k not in SHOWN_INFO},
-    }
+    return _compact(
+        {
+            "action": step.action,
+            "executed": step.executed,
+            "observation": step.observation,
+            "score": step.score,
+            "reward": step.reward,
+            "module": step.module,
+            "trial": trial,
+            "candidates": candidates,
+            "sage_call": bool(info.get("sage_call")),
+            "switch_reason": info.get("switch_reason", info.get("reason")),
+            "plan": info.get("plan"),
+            "buffer": list(buffer) if buffer is not None else None,
+            "buffer_size": len(buffer) if buffer is not None else info.get("buffer"),
+            "buffer_event": _buffer_event(step),
+            "buffer_from": info.get("buffer_from"),
+            "buffer_dropped": list(info.get("buffer_dropped", ())),
+            "ambiguity": info.get("ambiguity"),
+            "ambiguity_choice": info.get("ambiguity_choice"),
+            "calls": [_call_view(c) for c in step.llm_calls],
+            "other": {k: v for k, v in info.items() if k not in SHOWN_INFO},
+        }
+    )
 
 
 def _cost(calls: Iterable[dict[str, Any]]) -> float | None:
@@ -96,21 +111,21 @@ def mark_buffer_fates(views: list[dict[str, Any]]) -> None:
     """Add ``buffer_fates`` to each Sage call's step: ``[action, fate, step]`` per buffered
     action, fate one of the ``buffer_event`` values, ``dropped`` or ``unused``."""
     for i, view in enumerate(views):
-        if not view["sage_call"] or view["buffer"] is None:
+        if not view.get("sage_call") or "buffer" not in view:
             continue
         fates: list[list[Any]] = [[action, "unused", None] for action in view["buffer"]]
         pending = list(range(len(fates)))
         for j in range(i, len(views)):
             step = views[j]
-            if j > i and step["sage_call"]:
+            if j > i and step.get("sage_call"):
                 break
-            for dropped in step["buffer_dropped"]:
+            for dropped in step.get("buffer_dropped", ()):
                 k = next((k for k in pending if fates[k][0] == dropped), None)
                 if k is not None:
                     fates[k][1:] = ["dropped", j + 1]
                     pending.remove(k)
-            if step["buffer_event"] and pending:
-                source = step["buffer_from"] or step["action"]
+            if step.get("buffer_event") and pending:
+                source = step.get("buffer_from", step["action"])
                 k = next((k for k in pending if fates[k][0] == source), pending[0])
                 fates[k][1:] = [step["buffer_event"], j + 1]
                 pending.remove(k)
