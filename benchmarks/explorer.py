@@ -32,7 +32,7 @@ from omegaconf import OmegaConf
 
 from swiftsage.config.schema import ExplorerConfig
 from swiftsage.evaluate.explorer import write_explorer
-from swiftsage.evaluate.explorer.data import unpack
+from swiftsage.evaluate.explorer.data import episode_detail, pack, unpack
 from swiftsage.evaluate.explorer.headless import headless_page
 from swiftsage.evaluate.explorer.page import render_page
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
@@ -76,6 +76,14 @@ def synthesise(root: Path, out: Path, episodes: int, steps: int) -> Path:
                 for i, (t, v) in enumerate(slots)]  # fmt: skip
         write_run(out / "oracle" / "synthetic0002", "oracle", steps, gold)
     return out / "agent" / "synthetic0001"
+
+
+def source_ratio(root: Path) -> float:
+    """How much gzip shrinks the recorded episodes' page data, none of it repeated."""
+    agents, oracle = recorded(root)
+    details = [json.dumps(episode_detail(r), separators=(",", ":")) for r in agents + oracle]
+    return sum(len(d) for d in details) / sum(len(base64.b64decode(pack(json.loads(d))))
+                                               for d in details)  # fmt: skip
 
 
 def uncompressed_copy(page: Path) -> Path:
@@ -135,7 +143,13 @@ def main() -> None:
             f" records {raw / 1e6:.1f} MB; explorer.html written in {written:.2f} s"
         )
         measure(page, args.loads, args.steps)
-        measure(uncompressed_copy(page), args.loads, args.steps)  # fmt: skip
+        copy = uncompressed_copy(page)
+        measure(copy, args.loads, args.steps)
+        ratio = source_ratio(args.runs)
+        print(
+            f"gzip shrinks the recorded (unrepeated) episodes {ratio:.1f}x: a real run of this "
+            f"size would be about {copy.stat().st_size / ratio / 1e6:.1f} MB"
+        )
 
 
 if __name__ == "__main__":
