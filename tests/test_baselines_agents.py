@@ -225,8 +225,15 @@ def test_sage_only_plans_whenever_its_buffer_is_empty(session, compose_cfg, llm,
     first = episode.step()
     assert first.action == "teleport to kitchen" and first.info["buffer"] == 3
     assert [c["prompt_tokens"] for c in first.llm_calls] == [700, 500]
+    assert first.info["plan"] == plan and first.info["buffer_event"] == "ran"
+    assert first.info["buffer_actions"][0] == "teleport to kitchen"
+    assert len(first.info["buffer_actions"]) == 3
     second = episode.step()  # PICK(unicorn) is invalid: skipped, no new call
     assert second.action == "look at bowl" and second.llm_calls == () and llm_server.count == 2
+    assert second.info == {
+        "buffer_event": "ran",
+        "buffer_dropped": [first.info["buffer_actions"][1]],
+    }
     llm_server.script(Reply(plan), Reply("nothing to do"), Reply("still nothing"))
     third = episode.step()  # the buffer is empty: Sage again, nothing usable: a free look
     assert third.action == "look around" and third.info["fallback"] and llm_server.count == 5

@@ -9,6 +9,7 @@ import pytest
 from llm_server import Reply, ScriptedLLMServer
 from recipes.evaluate import evaluate
 from recipes.report import report
+from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.explorer.headless import headless_page
 from swiftsage.evaluate.records import EpisodeLog
 
@@ -104,6 +105,16 @@ def test_the_explorer_opens_and_shows_the_records(quickstart_runs, tmp_path):
         assert page.locator("tr.step.hi").get_attribute("data-step") == "3"
 
         page.click("#back")
+        # the tag filter offers exactly the tags the rules give the records, and filters by them
+        rules = TagRules.from_config(cfg.explorer, cfg.eval.step_limit)
+        tags = {r.task_id: {t.name for t in episode_tags(r, rules)} for r in records}
+        offered = page.locator("#f-tag option").evaluate_all("os => os.map(o => o.value)")
+        assert set(offered) == {"", *set().union(*tags.values())}
+        for name in offered[1:]:
+            page.select_option("#f-tag", name)
+            shown = page.locator("#episode-list tbody tr td:first-child").all_inner_texts()
+            assert sorted(shown) == sorted(task for task, found in tags.items() if name in found)
+        page.select_option("#f-tag", "")
         page.select_option("#f-task", "7-1")
         assert page.locator("#episode-list tbody tr").count() == 1
         assert page.locator("#grid td.cell.dim").count() == 1

@@ -125,12 +125,19 @@ def test_the_buffer_stops_after_two_consecutive_failures(session, agent, llm_ser
     episode = Episode(session, agent)
     first = episode.step(["fly"])
     assert first.module == "sage" and first.info["buffer"] == 6
+    assert first.info["candidates_valid"] == [False] and first.info["switch_reason"] == "invalid"
+    assert first.info["plan"] == PLAN and len(first.info["buffer_actions"]) == 6
+    assert first.info["buffer_event"] == "ran" and "buffer_dropped" not in first.info
     # PICK(unicorn) is invalid (one failure), LOOK(bowl) is next: still in the buffer
     assert episode.context is None and agent.failures == 1
-    assert episode.step().action == "look at bowl" and agent.failures == 0
+    second = episode.step()
+    assert second.action == "look at bowl" and agent.failures == 0
+    assert second.info["buffer_dropped"] == [first.info["buffer_actions"][1]]
     # OPEN(the moon), OPEN(the sun): two failures in a row end the buffer before LOOK(chair)
     assert not agent.buffer and episode.context is not None
-    assert episode.step(["look at counter"]).module == "swift"
+    swift = episode.step(["look at counter"])
+    assert swift.module == "swift" and swift.info["candidates_valid"] == [True]
+    assert swift.info["buffer_dropped"] == first.info["buffer_actions"][3:]
     assert llm_server.count == 2
 
 

@@ -49,37 +49,46 @@ class SageOnlyAgent(NoSwift):
             self.failures = self.failures + 1 if failed else 0
         return None
 
-    def _prune(self, view: EnvView) -> int:
-        """Skip invalid buffered actions (each a failure); drop the buffer at the limit."""
+    def _prune(self, view: EnvView, dropped: list[str]) -> int:
+        """Skip invalid buffered actions (each a failure); drop the buffer at the limit.
+        Every entry removed is added to ``dropped``; returns how many were skipped."""
         skipped = 0
         while (
             self.buffer and self.failures < self.max_failures and not is_valid(self.buffer[0], view)
         ):
-            self.buffer.popleft()
+            dropped.append(self.buffer.popleft())
             skipped += 1
             self.failures += 1
         if self.failures >= self.max_failures:
+            dropped += self.buffer
             self.buffer.clear()
         return skipped
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
-        skipped = self._prune(view)
+        dropped: list[str] = []
+        skipped = self._prune(view, dropped)
         if self.buffer:
             action, event = ground_buffered(self.buffer.popleft(), view)
-            return Decision(action, "sage", info=event)
+            return Decision(action, "sage", info=event | _dropped(dropped))
         state = SageState(self.task_id, self.task, tuple(self.steps), view.look, view.inventory)
         plan = self.sage.plan(state)
         grounding = self.sage.ground(state, plan)
         self.buffer = deque(grounding.actions)
         self.failures = 0
-        skipped += self._prune(view)
+        skipped += self._prune(view, dropped)
         calls = (plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage))
         info: dict[str, Any] = {"sage_call": True, "buffer": len(grounding.actions),
                                 "dropped": len(grounding.dropped), "skipped": skipped,
                                 "plan": plan.text,
-                                "buffer_actions": list(grounding.actions)}  # fmt: skip
+                                "buffer_actions": list(grounding.actions),
+                                **_dropped(dropped)}  # fmt: skip
         if not self.buffer:
             info["fallback"] = True
             return Decision(self.fallback_action, "sage", calls, info)
         action, event = ground_buffered(self.buffer.popleft(), view)
         return Decision(action, "sage", calls, info | event)
+
+
+def _dropped(entries: list[str]) -> dict[str, list[str]]:
+    """``buffer_dropped`` for a decision's info, when entries were removed."""
+    return {"buffer_dropped": entries} if entries else {}
