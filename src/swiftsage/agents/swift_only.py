@@ -29,6 +29,15 @@ def is_valid(action: str, view: EnvView) -> bool:
     return action in valid or ground_go_to(action, view) in valid
 
 
+def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
+    """A buffered Sage action as sent (see :func:`ground_go_to`), with its ``buffer_event``
+    (``ran``, or ``repaired`` and ``buffer_from`` when grounding changed it)."""
+    action = ground_go_to(entry, view)
+    if action == entry:
+        return action, {"buffer_event": "ran"}
+    return action, {"buffer_event": "repaired", "buffer_from": entry}
+
+
 class SwiftHistory:
     """The executed steps of the current episode, as Swift's context needs them."""
 
@@ -99,7 +108,7 @@ class SwiftOnlyAgent:
         fallback = next((c for c in candidates if c != avoid), candidates[0] if candidates else "")
         info = {
             "valid": choice is not None,
-            "candidates_valid": [c != avoid and is_valid(c, view) for c in candidates],
+            "candidates_valid": [is_valid(c, view) for c in candidates],
         }
         return Decision(choice or fallback or self.fallback_action, "swift", info=info)
 

@@ -14,6 +14,7 @@ from swiftsage.agents.base import Agent
 from swiftsage.data.collect import describe_task
 from swiftsage.env import EnvPool, JvmOptions
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.explorer import oracle_runs, write_explorer
 from swiftsage.evaluate.plots import plot_trajectories
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
 from swiftsage.evaluate.results import Results, results_csv, results_markdown, summarize
@@ -122,6 +123,8 @@ def evaluate_agent(
         plot = plot_trajectories(runs, folder / "trajectories.png")
     if tracker is not None:
         tracker.finish(results, records, plot, episode_log.path)
+    if cfg.explorer.enabled:
+        write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
     return EvalRun(folder, summary, results, table, plot)
 
 
