@@ -50,6 +50,9 @@ def test_focus_and_examine_need_a_word_of_the_task_stopwords_included():
     valid = filter_valid_actions(raw, "1-1", BOIL_TASK + " It is in the kitchen.", FilterRules())
     assert "focus on water" in valid and "focus on chair" not in valid
     assert "focus on cup in sink" in valid  # "in" is a word of the task
+    no_stopwords = FilterRules(overlap_ignored_words=["in", "the", "on"])
+    strict = filter_valid_actions(raw, "1-1", BOIL_TASK + " It is in the kitchen.", no_stopwords)
+    assert "focus on cup in sink" not in strict and "focus on water" in strict
     assert "examine substance" in valid and "examine chair" not in valid
 
 
@@ -124,6 +127,12 @@ def test_pick_up_a_listed_substance_uses_the_released_slice():
     look = "a jar (containing a substance called  salt)"
     assert substance_container("pick up salt", look) == "pick up "
     assert substance_container("pick up cup", look) == "pick up cup"  # not in the look
+    valid = member("pick up salt")
+    assert try_to_replace("pick up salt", member(), look, "") == "pick up "
+    assert (
+        try_to_replace("pick up salt", member(), look, "", container_slice=False) == "pick up salt"
+    )
+    assert try_to_replace("pick up salt", valid, look, "") == "pick up salt"  # valid: as is
     # the rewritten form is returned as is when only its "substance in "-less form is valid
     valid = member("pick up cup")
     assert try_to_replace("pick up substance in cup", valid, "", "") == "pick up substance in cup"

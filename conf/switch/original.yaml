@@ -18,6 +18,7 @@ original:
     examine_overlap: true
     examine_overlap_exempt: [9-1, 9-2, 9-3]
     drop_door_without_open: true
+    overlap_ignored_words: []       # [Q-4] e.g. [in, on, the, a, to] to ignore stopwords
   focus_target_counts: {6-3: 2, 8-1: 4, 8-2: 4, 7-3: 2, 2-2: 3, 2-3: 3, 3-2: 2, 2-1: 2}
   double_wait: true
   clean_history_for_swift: true
@@ -34,6 +35,7 @@ original:
   fallback_since_sage: 2
   fallback_beams: 3
   invalid_swift_becomes_wait: true
+  pick_up_container_slice: true
   focus_veto_attempts: 3
   failure_exact: ["No known action matches that input."]
   failure_substrings: ["can't", "not", "doesn't"]

@@ -26,7 +26,6 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.rules import buffer as buf
 from swiftsage.rules.history import HistoryEntry, clean_history
-from swiftsage.rules.repair import try_to_replace
 from swiftsage.rules.switching import (
     FOCUS,
     Arbitration,
@@ -35,6 +34,7 @@ from swiftsage.rules.switching import (
     force_flags,
     gate_focus,
     is_failure,
+    repair,
     required_focuses,
     stagnated,
     waits_again,
@@ -310,7 +310,7 @@ class ReleasedSwiftSage:
             raise ConfigError(
                 "switch.original needs a fallback model (agent.parts: fallback_ranker)"
             )
-        query = try_to_replace(beams[0], valid, self.view.look, self.view.inventory)
+        query = repair(beams[0], valid, self.view.look, self.view.inventory, self.rules)
         return self.ranker.rank([query], listed)[0].action
 
     # -- the buffer (D) ------------------------------------------------------------------------
@@ -333,7 +333,7 @@ class ReleasedSwiftSage:
             if (entry.startswith(FOCUS) and s.focus_done) or buf.examines_a_room(entry):
                 removed.append(index)
                 continue
-            action = try_to_replace(entry, valid, self.view.look, self.view.inventory)
+            action = repair(entry, valid, self.view.look, self.view.inventory, rules)
             if s.failed_counts[action] >= rules.max_action_failures:
                 removed.append(index)
                 continue

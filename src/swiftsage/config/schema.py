@@ -148,6 +148,7 @@ class OriginalSwitchConfig:
         default_factory=lambda: ["No known action matches that input."]
     )
     failure_substrings: list[str] = field(default_factory=lambda: ["can't", "not", "doesn't"])
+    pick_up_container_slice: bool = True  # [Q-11] B9.5's pick-up rewrite; false: skipped
     # D: the buffer
     buffer_tries_per_step: int = 2  # [Q-24] entries looked at per step
     focus_only_at_head: bool = True  # [Q-24] a focus not at the head drops the buffer

@@ -33,12 +33,18 @@ def substance_container(action: str, look: str) -> str:
 
 
 def try_to_replace(
-    action: str, valid: Valid, look: str, inventory: str, rooms: Sequence[str] = ROOMS
+    action: str,
+    valid: Valid,
+    look: str,
+    inventory: str,
+    rooms: Sequence[str] = ROOMS,
+    *,
+    container_slice: bool = True,
 ) -> str:
     """The action the released code would send for ``action`` (B9.1–B9.10).
 
     The result may still be invalid: the last rule strips ``in <room>`` and returns
-    whatever is left.
+    whatever is left. ``container_slice`` off skips the pick-up rewrite of [Q-11].
     """
     if action.startswith("wait"):
         return "wait"
@@ -53,7 +59,7 @@ def try_to_replace(
             if valid(action.replace("go to", verb)):
                 return action.replace("go to", verb)
     if action.startswith("pick up"):
-        action = substance_container(action, look)
+        action = substance_container(action, look) if container_slice else action
         if valid(action) or valid(action.replace("substance in ", "")):
             return action  # the unstripped form even when only the stripped one is valid
     if action.startswith("focus on"):

@@ -48,6 +48,13 @@ def stagnated(rewards: Sequence[float], min_entries: int | None, window: int) ->
     return min_entries is not None and len(rewards) >= min_entries and sum(rewards[-window:]) == 0
 
 
+def repair(action: str, valid: Valid, look: str, inventory: str, rules: Any) -> str:
+    """:func:`~swiftsage.rules.repair.try_to_replace` with the ``rules``' quirk switches."""
+    return try_to_replace(
+        action, valid, look, inventory, container_slice=rules.pick_up_container_slice
+    )
+
+
 @dataclass(frozen=True)
 class Forcing:
     sage: bool
@@ -117,7 +124,7 @@ def arbitrate(
         beams = beams[1:] if beams[0].startswith("wait") else beams
     top1, ok = None, False
     if beams:
-        top1 = try_to_replace(beams[0], valid, look, inventory).strip()
+        top1 = repair(beams[0], valid, look, inventory, rules).strip()
         ok = not (top1.startswith(FOCUS) and focus_done) and valid(top1)
     since_sage = history.step - history.last_sage_step
     calm = (
@@ -145,7 +152,7 @@ def top_fallback(
 ) -> str | None:
     """B8.5 D2: the first valid of the first ``fallback_beams`` repaired non-focus beams,
     else the first of them (possibly invalid), else ``None``."""
-    repaired = [try_to_replace(b, valid, look, inventory) for b in beams if not b.startswith(FOCUS)]
+    repaired = [repair(b, valid, look, inventory, rules) for b in beams if not b.startswith(FOCUS)]
     repaired = repaired[: rules.fallback_beams]
     return next((a for a in repaired if valid(a)), repaired[0] if repaired else None)
 

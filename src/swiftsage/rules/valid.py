@@ -34,6 +34,8 @@ class FilterRules:
     # (released indices 14–16: the inclined-plane tasks)
     examine_overlap_exempt: list[str] = field(default_factory=lambda: ["9-1", "9-2", "9-3"])
     drop_door_without_open: bool = True  # anything naming a door but not "open"
+    # words that do not count as shared (none: stopwords such as "in" count)
+    overlap_ignored_words: list[str] = field(default_factory=list)
 
 
 def task_words(task_description: str) -> set[str]:
@@ -43,6 +45,10 @@ def task_words(task_description: str) -> set[str]:
 
 def _shares_word(action: str, prefix: str, words: set[str]) -> bool:
     return bool(set(action.replace(prefix, "").split()) & words)
+
+
+def _overlap_words(task_description: str, rules: FilterRules) -> set[str]:
+    return task_words(task_description) - set(rules.overlap_ignored_words)
 
 
 def filter_valid_actions(
@@ -61,7 +67,7 @@ def filter_valid_actions(
         actions.update(f"open door to {room}" for room in rooms)
     actions.difference_update(f"focus on {x}" for x in (*rules.never_focus, *rooms))
     actions.update(rules.added)
-    words = task_words(task_description)
+    words = _overlap_words(task_description, rules)
     overlap = (
         ("focus on", rules.focus_overlap and task_id not in rules.focus_overlap_exempt),
         ("examine", rules.examine_overlap and task_id not in rules.examine_overlap_exempt),
