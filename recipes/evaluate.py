@@ -10,12 +10,27 @@ from swiftsage.agents.factory import agent_factory
 from swiftsage.evaluate.session import EvalRun, evaluate_agent
 from swiftsage.llm.credentials import redact_secrets
 
+# how results are computed and described, not how episodes are played
+PRESENTATION_KEYS = ("source", "notes", "scoring", "metrics")
+# protocol keys that leave a run's identity unchanged while they are empty
+OPTIONAL_KEYS = ("episodes", "step_limits")
+
+
+def eval_identity(eval_cfg: DictConfig) -> dict:
+    """The ``eval`` settings that change what is played (older runs keep their folder)."""
+    settings = OmegaConf.to_container(eval_cfg, resolve=True, enum_to_str=True)
+    return {
+        key: value
+        for key, value in settings.items()
+        if key not in PRESENTATION_KEYS and not (key in OPTIONAL_KEYS and not value)
+    }
+
 
 def run_identity(cfg: DictConfig) -> dict:
     """What makes two evaluation runs the same run (it names the run's folder)."""
     identity = {
         "agent": OmegaConf.to_container(cfg.agent, resolve=True),
-        "eval": OmegaConf.to_container(cfg.eval, resolve=True),
+        "eval": eval_identity(cfg.eval),
         "env": {"deterministic": cfg.env.deterministic},
     }
     if cfg.agent.uses_swift:

@@ -6,3 +6,4 @@ defaults:
 name: dev
 split: dev
 variations_per_task: 5
+source: "model selection on ScienceWorld's dev split (not a published protocol)"

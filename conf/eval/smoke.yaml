@@ -7,3 +7,4 @@ name: smoke
 tasks: ["4-2", "7-1"]
 variations_per_task: 2
 step_limit: 30
+source: "a quick look at two short tasks (not a published protocol)"

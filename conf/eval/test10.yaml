@@ -14,3 +14,15 @@ batch_swift: null          # wait for all running episodes' steps: one Swift pas
                            # false: one pass for the steps that came back; null: wait on a
                            # GPU only (on a CPU, overlapping Swift with the simulators wins)
 swift_candidates: 5
+plot: true
+source: "SwiftSage (Lin et al., 2023), section 4.1 and the released evaluation code"
+notes: >-
+  An episode ends when the task is done, at a fatal −100, or when either its agent
+  actions or the simulator's moves pass the step limit (`wait` costs 11 moves, `wait1` 2).
+scoring:
+  episode: lenient         # the paper's: the last non-negative score (strict: 0 after −100)
+  overall: all             # mean over all tasks; `positive`: tasks > 0 only (released, Q-27)
+metrics:                   # the bootstrap behind every confidence interval
+  samples: 1000
+  confidence: 0.95
+  seed: 0

@@ -76,6 +76,37 @@ class DataConfig:
     downsample: DownsampleConfig = field(default_factory=DownsampleConfig)
 
 
+class EpisodeScore(StrEnum):
+    """Which episode score is reported as *the* score."""
+
+    lenient = "lenient"  # the last non-negative score (the paper's)
+    strict = "strict"  # 0 once a fatal −100 happened
+
+
+class OverallMean(StrEnum):
+    """Which tasks the overall mean averages."""
+
+    all = "all"  # every task (ours)
+    positive = "positive"  # only tasks scoring > 0: the released reporting (Q-27)
+
+
+@dataclass
+class ScoringConfig:
+    """How episodes and the overall row are scored (both choices are always shown)."""
+
+    episode: EpisodeScore = EpisodeScore.lenient
+    overall: OverallMean = OverallMean.all
+
+
+@dataclass
+class MetricsConfig:
+    """The bootstrap behind every confidence interval of the results."""
+
+    samples: int = 1000
+    confidence: float = 0.95
+    seed: int = 0
+
+
 @dataclass
 class EvalConfig:
     """Which test variations to play and how (the paper: test split, first 10 per task)."""
@@ -84,12 +115,21 @@ class EvalConfig:
     split: str = "test"
     variations_per_task: int | None = 10
     tasks: list[str] = field(default_factory=lambda: list(TASK_IDS))
+    # an explicit protocol: task id -> variations (replaces tasks/variations_per_task)
+    episodes: dict[str, list[int]] | None = None
     step_limit: int = 300
+    step_limits: dict[str, int] = field(default_factory=dict)  # per task id, over step_limit
     simplifications: str = "easy"
     go_to_as_teleport: bool = True
     batch_swift: bool | None = None  # wait to batch all episodes; null: when Swift is on a GPU
     swift_candidates: int = 5
     plot: bool = True
+    # the protocol card at the top of results.md: where the protocol comes from, and
+    # what else a reader must know to compare (simplifications, how limits are counted)
+    source: str = "SwiftSage (Lin et al., 2023), section 4.1"
+    notes: str = ""
+    scoring: ScoringConfig = field(default_factory=ScoringConfig)
+    metrics: MetricsConfig = field(default_factory=MetricsConfig)
 
 
 @dataclass

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -144,8 +144,23 @@ class EpisodeLog:
 
     def finished(self) -> dict[EpisodeKey, EpisodeRecord]:
         """The finished episode of each key (the first one, should a key repeat)."""
-        done: dict[EpisodeKey, EpisodeRecord] = {}
-        for record in self:
-            if record.status == "finished":
-                done.setdefault(record.key, record)
-        return done
+        return finished_by_key(self)
+
+
+RECORDS_FILE = "episodes.jsonl"
+
+
+def finished_by_key(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, EpisodeRecord]:
+    """The finished episode of each key (the first one, should a key repeat)."""
+    done: dict[EpisodeKey, EpisodeRecord] = {}
+    for record in records:
+        if record.status == "finished":
+            done.setdefault(record.key, record)
+    return done
+
+
+def run_records(folder: Path) -> list[EpisodeRecord]:
+    """Every record of the run in ``folder``, in the order written: the one place that
+    reads a run folder's records (metrics, reports, bundles and verification use it)."""
+    path = Path(folder) / RECORDS_FILE
+    return list(EpisodeLog(path)) if path.exists() else []

@@ -7,7 +7,7 @@ import statistics
 import time
 import traceback
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -51,6 +51,11 @@ class EvalSettings:
     go_to_as_teleport: bool = True
     batch_swift: bool = True
     swift_candidates: int = 5
+    step_limits: Mapping[str, int] = field(default_factory=dict)  # per task, over step_limit
+
+    def limit_for(self, task_id: str) -> int:
+        """The step limit of ``task_id``'s episodes: its own, else the protocol's."""
+        return self.step_limits.get(task_id, self.step_limit)
 
 
 @dataclass
@@ -165,7 +170,7 @@ class Evaluator:
             episode.task_id,
             episode.variation,
             self.settings.simplifications,
-            self.settings.step_limit,
+            self.settings.limit_for(episode.task_id),
             gold_path=self._want_gold,
             want_valid=self._want_valid,
         )
@@ -206,7 +211,7 @@ class Evaluator:
                 summary.steps += 1
             episode.view = view
             trial_steps = len(episode.steps) - episode.trial_start
-            if not view.done and trial_steps < self.settings.step_limit:
+            if not view.done and trial_steps < self.settings.limit_for(episode.task_id):
                 ready.append((index, episode))
                 continue
             self._end_trial(index, episode, running, summary, bar, scores)

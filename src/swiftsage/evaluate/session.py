@@ -13,14 +13,28 @@ from swiftsage.agents.base import Agent
 from swiftsage.data.collect import describe_task
 from swiftsage.env import EnvPool, JvmOptions
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.metrics import BootstrapSettings
 from swiftsage.evaluate.plots import plot_trajectories
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
-from swiftsage.evaluate.results import Results, results_csv, results_markdown, summarize
+from swiftsage.evaluate.provenance import provenance_line, record_provenance
+from swiftsage.evaluate.records import (
+    RECORDS_FILE,
+    EpisodeLog,
+    EpisodeRecord,
+    finished_by_key,
+    run_records,
+)
+from swiftsage.evaluate.results import (
+    Results,
+    Scoring,
+    results_csv,
+    results_markdown,
+    summarize,
+)
 from swiftsage.evaluate.runner import EvalSettings, Evaluator, Proposer, RunSummary
 from swiftsage.evaluate.tracking import WandbTracker
 from swiftsage.hashing import config_hash
 from swiftsage.llm.credentials import redact_secrets
-from swiftsage.tasks import resolve_tasks
+from swiftsage.tasks import TASK_IDS, resolve_tasks
 
 log = logging.getLogger(__name__)
 
@@ -43,18 +57,62 @@ def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettin
     if batch is None:
         batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
     return EvalSettings(e.simplifications, e.step_limit, cfg.env.resolve_ambiguity,
-                        e.go_to_as_teleport, batch, e.swift_candidates)  # fmt: skip
+                        e.go_to_as_teleport, batch, e.swift_candidates,
+                        step_limits(cfg.eval))  # fmt: skip
+
+
+def step_limits(eval_cfg: DictConfig) -> dict[str, int]:
+    """``eval.step_limits`` by task id (an unknown id lists the valid ones)."""
+    limits = {str(k): int(v) for k, v in (eval_cfg.step_limits or {}).items()}
+    resolve_tasks(list(limits))
+    return limits
 
 
 def select_episodes(pool: EnvPool, cfg: DictConfig) -> list[tuple[str, int]]:
-    """The first ``variations_per_task`` variations of ``eval.split`` for each task."""
+    """``eval.episodes`` when the protocol lists them, else the first
+    ``variations_per_task`` variations of ``eval.split`` for each task."""
     if cfg.eval.split not in ("train", "dev", "test"):
         raise ConfigError(f"unknown eval.split {cfg.eval.split!r}; choose from train, dev, test")
-    tasks = resolve_tasks(cfg.eval.tasks)
+    listed = cfg.eval.episodes
+    tasks = resolve_tasks(list(listed) if listed else cfg.eval.tasks)
     jobs = [(t.task_id, t.task_id) for t in tasks]
     splits = {r.key: r.value for r in pool.map_unordered(describe_task, jobs) if r.ok}
-    limit = cfg.eval.variations_per_task
-    return [(t.task_id, v) for t in tasks for v in splits[t.task_id][cfg.eval.split][:limit]]
+    if not listed:
+        limit = cfg.eval.variations_per_task
+        return [(t.task_id, v) for t in tasks for v in splits[t.task_id][cfg.eval.split][:limit]]
+    chosen = [(t.task_id, int(v)) for t in sorted(tasks, key=lambda t: TASK_IDS.index(t.task_id))
+              for v in listed[t.task_id]]  # fmt: skip
+    outside = [e for e in chosen if e[1] not in splits[e[0]][cfg.eval.split]]
+    if outside:
+        raise ConfigError(
+            f"eval={cfg.eval.name}: {len(outside)} listed episode(s) are not in the "
+            f"{cfg.eval.split} split, e.g. {outside[:5]}"
+        )
+    return chosen
+
+
+def protocol_card(cfg: DictConfig, episodes: list[tuple[str, int]]) -> str:
+    """One paragraph: where the protocol comes from, what it plays, how it scores."""
+    e = cfg.eval
+    tasks = sorted({t for t, _ in episodes}, key=TASK_IDS.index)
+    limits = step_limits(e)
+    if limits:
+        low, high = min(limits.values()), max(limits.values())
+        limit = f"per-task step limits from {low} to {high} (others {e.step_limit})"
+    else:
+        limit = f"a step limit of {e.step_limit} for every task"
+    how = "listed (task, variation) pairs" if e.episodes else (
+        f"the first {e.variations_per_task} variations per task"
+        if e.variations_per_task is not None else "every variation of each task"
+    )  # fmt: skip
+    overall = "all tasks" if e.scoring.overall == "all" else "tasks scoring > 0"
+    notes = f" {e.notes}" if e.notes else ""
+    return (
+        f"**Protocol `{e.name}`** ({e.source}): {len(episodes)} {e.split} episodes over "
+        f"{len(tasks)} tasks ({how}), {limit}, simplifications `{e.simplifications or 'none'}`"
+        f". Score: the {e.scoring.episode} episode score; groups and overall are means over "
+        f"their tasks (overall: {overall}).{notes}"
+    )
 
 
 def run_folder(cfg: DictConfig, key: dict) -> tuple[Path, str]:
@@ -73,9 +131,10 @@ def evaluate_agent(
     """Play every selected episode not yet in the run's ``episodes.jsonl``; then report."""
     folder, digest = run_folder(cfg, identity)
     folder.mkdir(parents=True, exist_ok=True)
+    versions = record_provenance(folder, has_records=bool(run_records(folder)))
     config = redact_secrets(cfg)
     (folder / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
-    episode_log = EpisodeLog(folder / "episodes.jsonl")
+    episode_log = EpisodeLog(folder / RECORDS_FILE)
     tracker = WandbTracker.from_config(cfg, name=f"{cfg.agent.name}-{digest}", config=config,
                                        save_dir=folder)  # fmt: skip
     options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
@@ -89,17 +148,27 @@ def evaluate_agent(
         )  # fmt: skip
         summary = evaluator.run(episodes)
     wanted = {(*e, cfg.agent.name, digest) for e in episodes}
-    records = [r for r in episode_log.finished().values() if r.key in wanted]
-    failed = [r for r in episode_log if r.status == "error" and r.key in wanted
+    everything = run_records(folder)
+    records = [r for r in finished_by_key(everything).values() if r.key in wanted]
+    failed = [r for r in everything if r.status == "error" and r.key in wanted
               and r.key not in {f.key for f in records}]  # fmt: skip
-    results = summarize([*records, *failed], cfg.agent.name, cfg.agent.paper_row)
-    table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
+    results = summarize(
+        [*records, *failed],
+        cfg.agent.name,
+        cfg.agent.paper_row,
+        scoring=scoring_from(cfg.eval),
+        bootstrap=bootstrap_from(cfg.eval),
+    )
+    oracle = records if cfg.agent.name == "oracle" else _oracle_records(cfg, wanted)
+    notes = [oracle_note(episodes, oracle), provenance_line(versions)]
+    limit = "per-task step limits" if cfg.eval.step_limits else cfg.eval.step_limit
+    table = results_markdown(results, step_limit=limit, paper_row=cfg.agent.paper_row,
+                             card=protocol_card(cfg, episodes), notes=notes)  # fmt: skip
     (folder / "results.md").write_text(table)
     (folder / "results.csv").write_text(results_csv(results))
     plot = None
     if cfg.eval.plot and records:
         runs = {cfg.agent.name: records}
-        oracle = _oracle_records(cfg, wanted)
         if oracle and cfg.agent.name != "oracle":
             runs["oracle"] = oracle
         plot = plot_trajectories(runs, folder / "trajectories.png")
@@ -108,12 +177,46 @@ def evaluate_agent(
     return EvalRun(folder, summary, results, table, plot)
 
 
+def scoring_from(eval_cfg: DictConfig) -> Scoring:
+    return Scoring(str(eval_cfg.scoring.episode), str(eval_cfg.scoring.overall))
+
+
+def bootstrap_from(eval_cfg: DictConfig) -> BootstrapSettings:
+    m = eval_cfg.metrics
+    return BootstrapSettings(int(m.samples), float(m.confidence), int(m.seed))
+
+
+def oracle_note(episodes: list[tuple[str, int]], oracle: list[EpisodeRecord]) -> str:
+    """How many of the run's episodes the oracle itself solves under this protocol."""
+    scores = {(r.task_id, r.variation): r.score for r in oracle}
+    known = [e for e in episodes if e in scores]
+    if not known:
+        return ("Oracle check: no oracle run of these episodes under this protocol yet "
+                "(`agent=oracle` with the same `eval` settings makes one).")  # fmt: skip
+    unsolved = [f"{t}/{v} ({scores[t, v]})" for t, v in known if scores[t, v] < 100]
+    missing = len(episodes) - len(known)
+    return (
+        f"Oracle check: the gold path reaches 100 on {len(known) - len(unsolved)} of the "
+        f"{len(known)} episodes it was run on under this protocol"
+        + (f"; not on {', '.join(unsolved)}" if unsolved else "")
+        + (f"; {missing} episode(s) have no oracle record" if missing else "")
+        + "."
+    )
+
+
 def _oracle_records(cfg: DictConfig, wanted: set) -> list[EpisodeRecord]:
-    """Oracle episodes of the same variations from earlier runs, for the plot."""
+    """Oracle episodes of the same variations, simplifications and step limits."""
     episodes = {key[:2] for key in wanted}
+    settings = settings_from(cfg)
     found = []
-    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob("*/episodes.jsonl")):
+    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob(f"*/{RECORDS_FILE}")):
+        other = OmegaConf.load(path.parent / "config.yaml").eval
+        theirs = EvalSettings(other.simplifications, other.step_limit,
+                              step_limits=step_limits(other))  # fmt: skip
         found += [
-            r for r in EpisodeLog(path).finished().values() if (r.task_id, r.variation) in episodes
-        ]
+            r for r in finished_by_key(run_records(path.parent)).values()
+            if (r.task_id, r.variation) in episodes and theirs.simplifications ==
+            settings.simplifications and theirs.limit_for(r.task_id) ==
+            settings.limit_for(r.task_id)
+        ]  # fmt: skip
     return found

@@ -23,7 +23,7 @@ from swiftsage.llm.budget import Budget
 from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
 from swiftsage.llm.config import RetryConfig
 from swiftsage.llm.credentials import read_api_key
-from swiftsage.llm.errors import LLMError, LLMTimeout
+from swiftsage.llm.errors import CacheMiss, LLMError, LLMTimeout
 from swiftsage.llm.records import CallRecord, Completion
 
 log = logging.getLogger(__name__)
@@ -95,6 +95,7 @@ class LLM:
         retry: RetryConfig | None = None,
         cache: ResponseCache | None = None,
         budget: Budget | None = None,
+        cache_only: bool = False,
     ) -> None:
         if max_tokens < 1 or timeout_s <= 0 or temperature < 0:
             raise ConfigError(
@@ -109,14 +110,19 @@ class LLM:
         self.retry = retry or RetryConfig()
         self.cache = cache
         self.budget = budget
+        self.cache_only = cache_only
 
     @classmethod
     def from_config(cls, cfg: Any, *, budget_ledger: Path | None = None) -> LLM:
         """Build from an ``llm/`` config; fails here (before any episode) on a missing key."""
         from hydra.utils import instantiate
 
-        key = read_api_key(cfg.name, cfg.model, cfg.api_key_env)
-        if cfg.custom_provider is not None:
+        cache_only = bool(cfg.get("cache_only", False))
+        if cache_only and not cfg.cache:
+            raise ConfigError(f"llm={cfg.name}: llm.cache_only needs llm.cache=true")
+        # a cache-only LLM never calls its provider: no key, no in-process model
+        key = None if cache_only else read_api_key(cfg.name, cfg.model, cfg.api_key_env)
+        if cfg.custom_provider is not None and not cache_only:
             prefix, sep, _ = cfg.model.partition("/")
             if not sep:
                 raise ConfigError(
@@ -140,6 +146,7 @@ class LLM:
             retry=RetryConfig(**cfg.retry),
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
             budget=budget,
+            cache_only=cache_only,
         )
 
     def __repr__(self) -> str:  # never shows the key
@@ -163,8 +170,11 @@ class LLM:
                     hit.cost_usd,
                     cached=True,
                     attempts=0,
+                    cache_key=key,
                 )
                 return Completion(hit.text, record)
+        if self.cache_only:
+            raise CacheMiss(self.model, key)
         if self.budget is not None:
             self.budget.check()
         start = time.perf_counter()
@@ -181,6 +191,7 @@ class LLM:
             self._cost(response),
             cached=False,
             attempts=attempts,
+            cache_key=key,
         )
         log.debug(
             "llm %s: %d+%d tokens in %.2fs (%d attempts)",

@@ -40,6 +40,8 @@ class LLMConfig:
     retry: RetryConfig = field(default_factory=RetryConfig)
     cache: bool = True  # replay identical temperature-0 calls from the on-disk cache
     cache_dir: str = "${paths.artifacts}/llm_cache"
+    # replay only: a call the cache cannot answer fails (CacheMiss) instead of going out
+    cache_only: bool = False
     budget: BudgetConfig = field(default_factory=BudgetConfig)
     # a litellm custom provider (``_target_`` node) serving ``model``'s provider prefix in-process
     custom_provider: dict[str, Any] | None = None

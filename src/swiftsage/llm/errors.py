@@ -28,3 +28,13 @@ class BudgetExceeded(SwiftsageError, RuntimeError):
         super().__init__(message)
         self.tokens = tokens
         self.usd = usd
+
+
+class CacheMiss(LLMError):
+    """``llm.cache_only``: the cache holds no response for a call (no live call is made)."""
+
+    def __init__(self, model: str, key: str | None) -> None:
+        why = f"key {key}" if key else "a sampled call (temperature > 0) is never cached"
+        super().__init__(f"no cached response for {model} ({why}); llm.cache_only=true")
+        self.model = model
+        self.key = key

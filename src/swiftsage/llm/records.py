@@ -22,6 +22,7 @@ class CallRecord:
     cost_usd: float | None
     cached: bool
     attempts: int  # HTTP attempts made (0 for a cache hit)
+    cache_key: str | None = None  # the response cache's key (temperature-0 calls, cache on)
 
     @property
     def total_tokens(self) -> int:

@@ -1,0 +1,26 @@
+"""``python run.py recipe=bundle recipe.run=DIR``: one replayable archive of a run."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from omegaconf import DictConfig
+
+from swiftsage.evaluate.bundle import Manifest, write_bundle
+
+
+def bundle(cfg: DictConfig, output_dir: Path, *, run: str, out: str | None = None) -> Manifest:
+    """Write ``<run>/bundle.tar.gz`` (or ``out``) and say what it holds."""
+    target = Path(out) if out else Path(run) / "bundle.tar.gz"
+    manifest = write_bundle(Path(run), target)
+    print(
+        f"\nbundle {target} ({target.stat().st_size:,} bytes): {manifest.episodes} episodes, "
+        f"{manifest.responses} LLM responses, ScienceWorld {manifest.versions['scienceworld']}"
+    )
+    if manifest.missing_responses or manifest.uncached_calls:
+        print(
+            f"warning: {manifest.missing_responses} recorded call(s) have no cached response "
+            f"and {manifest.uncached_calls} were never cached (sampled): the episodes that "
+            "made them will not replay"
+        )
+    return manifest
