@@ -23,6 +23,9 @@ force: false      # redo a step even when its artifact already exists
 progress: true    # progress bars on long work
 
 hydra:
+  callbacks:
+    sweep_summary:   # a multirun writes sweep.md / sweep.png (and a W&B run) at its folder
+      _target_: swiftsage.evaluate.sweep.SweepSummary
   run:
     dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

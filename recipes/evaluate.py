@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.factory import agent_factory
 from swiftsage.evaluate.session import EvalRun, evaluate_agent
+from swiftsage.evaluate.sweep import RUN_POINTER
 from swiftsage.llm.credentials import redact_secrets
 
 # how results are computed and described, not how episodes are played
@@ -50,6 +52,7 @@ def evaluate(cfg: DictConfig, output_dir: Path) -> EvalRun:
     run = evaluate_agent(cfg, make_agent, identity=run_identity(cfg), policy=policy)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "results.md").write_text(run.table)
+    (output_dir / RUN_POINTER).write_text(json.dumps({"run": str(run.folder)}) + "\n")
     print(
         f"\n{run.summary.finished} episodes played, {run.summary.skipped} already done, "
         f"{run.summary.errors} failed: {run.folder}\n"

@@ -7,7 +7,9 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.records import run_records
 from swiftsage.evaluate.report import render_report
+from swiftsage.evaluate.session import bootstrap_from
 
 
 def report(
@@ -19,10 +21,10 @@ def report(
 ) -> str:
     """Every run under ``<outputs>/runs`` (or the listed ``recipe.runs``), one column each."""
     source = [Path(r) for r in runs] if runs else Path(cfg.paths.outputs) / "runs"
-    missing = [str(r) for r in runs or () if not (Path(r) / "episodes.jsonl").exists()]
+    missing = [str(r) for r in runs or () if not run_records(Path(r))]
     if missing:
-        raise ConfigError(f"not an evaluation run folder (no episodes.jsonl): {missing}")
-    table = render_report(source, eval_name)
+        raise ConfigError(f"not an evaluation run folder with records: {missing}")
+    table = render_report(source, eval_name, bootstrap_from(cfg.eval))
     if not table:
         raise ConfigError(f"no finished episodes found under {source}")
     output_dir.mkdir(parents=True, exist_ok=True)

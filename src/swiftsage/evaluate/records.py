@@ -148,6 +148,7 @@ class EpisodeLog:
 
 
 RECORDS_FILE = "episodes.jsonl"
+CONFIG_FILE = "config.yaml"  # the resolved config (secrets removed) beside the records
 
 
 def finished_by_key(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, EpisodeRecord]:

@@ -155,7 +155,10 @@ class VerifyReport:
                 "simulator, not from the run.",
                 "",
             ]
-        lines += ["| Task | Variation | Steps | Matched | First mismatch |", "|---|---:|---:|---|---|"]
+        lines += [
+            "| Task | Variation | Steps | Matched | First mismatch |",
+            "|---|---:|---:|---|---|",
+        ]
         for c in self.checks:
             mismatch = (c.mismatch or "").replace("|", "\\|").replace("\n", " ")
             lines.append(
