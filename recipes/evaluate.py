@@ -14,8 +14,9 @@ from swiftsage.llm.credentials import redact_secrets
 
 # how results are computed and described, not how episodes are played
 PRESENTATION_KEYS = ("source", "notes", "scoring", "metrics")
-# protocol keys that leave a run's identity unchanged while they are empty
-OPTIONAL_KEYS = ("episodes", "step_limits")
+# protocol keys that leave a run's identity unchanged at these values (runs made before
+# the keys existed keep their folder)
+NEUTRAL_VALUES = {"episodes": None, "step_limits": {}, "limit_moves": True}
 
 
 def eval_identity(eval_cfg: DictConfig) -> dict:
@@ -24,7 +25,8 @@ def eval_identity(eval_cfg: DictConfig) -> dict:
     return {
         key: value
         for key, value in settings.items()
-        if key not in PRESENTATION_KEYS and not (key in OPTIONAL_KEYS and not value)
+        if key not in PRESENTATION_KEYS
+        and not (key in NEUTRAL_VALUES and value == NEUTRAL_VALUES[key])
     }
 
 

@@ -8,9 +8,10 @@ defaults:
 name: eto_test
 split: test
 source: "ETO (Song et al., 2024), eval_agent/data/sciworld test list and max_steps"
+limit_moves: false   # ETO's max_steps bound the agent's turns
 notes: >-
-  ETO's lists leave out 2-3, 9-x and 10-x; its step limits (10 to 120) are shorter than
-  some gold paths. The limit bounds both agent actions and simulator moves here.
+  ETO's lists leave out 2-3, 9-x and 10-x, and its step limits (10 to 120) are shorter
+  than some gold paths.
 episodes:
   "1-1": [21, 22, 23, 24, 25, 26, 27, 28, 29]
   "1-2": [21, 22, 23, 24, 25, 26, 27, 28, 29]

@@ -8,6 +8,8 @@ name: test10
 split: test
 variations_per_task: 10
 step_limit: 300            # the paper's SwiftSage setting (its baselines used 100)
+limit_moves: true          # the simulator's moves count too, as in the released code
+                           # (`wait` costs 11); false: only agent actions count
 simplifications: easy
 go_to_as_teleport: true    # Swift learnt door-based `go to X`; teleport when that is valid
 batch_swift: null          # wait for all running episodes' steps: one Swift pass for all;
@@ -17,8 +19,9 @@ swift_candidates: 5
 plot: true
 source: "SwiftSage (Lin et al., 2023), section 4.1 and the released evaluation code"
 notes: >-
-  An episode ends when the task is done, at a fatal −100, or when either its agent
-  actions or the simulator's moves pass the step limit (`wait` costs 11 moves, `wait1` 2).
+  An episode ends when the task is done, at a fatal −100, or at the step limit. The gold
+  paths of 1-2, 1-3 and 1-4 variations 24 and 25 (mercury) need 321 to 366 simulator
+  moves, so with moves counted the oracle cannot finish them.
 scoring:
   episode: lenient         # the paper's: the last non-negative score (strict: 0 after −100)
   overall: all             # mean over all tasks; `positive`: tasks > 0 only (released, Q-27)

@@ -119,6 +119,9 @@ class EvalConfig:
     episodes: dict[str, list[int]] | None = None
     step_limit: int = 300
     step_limits: dict[str, int] = field(default_factory=dict)  # per task id, over step_limit
+    # the simulator's move counter (`wait` = 11 moves) ends an episode at the limit too, as
+    # in the released code; false: only agent actions count
+    limit_moves: bool = True
     simplifications: str = "easy"
     go_to_as_teleport: bool = True
     batch_swift: bool | None = None  # wait to batch all episodes; null: when Swift is on a GPU

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 import statistics
+import sys
 import time
 import traceback
 from collections import deque
@@ -52,10 +53,15 @@ class EvalSettings:
     batch_swift: bool = True
     swift_candidates: int = 5
     step_limits: Mapping[str, int] = field(default_factory=dict)  # per task, over step_limit
+    limit_moves: bool = True  # the simulator's move counter is held to the limit too
 
     def limit_for(self, task_id: str) -> int:
         """The step limit of ``task_id``'s episodes: its own, else the protocol's."""
         return self.step_limits.get(task_id, self.step_limit)
+
+    def move_limit_for(self, task_id: str) -> int:
+        """The simulator's move limit: the step limit, or none (``sys.maxsize``)."""
+        return self.limit_for(task_id) if self.limit_moves else sys.maxsize
 
 
 @dataclass
@@ -170,7 +176,7 @@ class Evaluator:
             episode.task_id,
             episode.variation,
             self.settings.simplifications,
-            self.settings.limit_for(episode.task_id),
+            self.settings.move_limit_for(episode.task_id),
             gold_path=self._want_gold,
             want_valid=self._want_valid,
         )

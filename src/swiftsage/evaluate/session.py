@@ -58,7 +58,7 @@ def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettin
         batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
     return EvalSettings(e.simplifications, e.step_limit, cfg.env.resolve_ambiguity,
                         e.go_to_as_teleport, batch, e.swift_candidates,
-                        step_limits(cfg.eval))  # fmt: skip
+                        step_limits(cfg.eval), e.limit_moves)  # fmt: skip
 
 
 def step_limits(eval_cfg: DictConfig) -> dict[str, int]:
@@ -106,12 +106,13 @@ def protocol_card(cfg: DictConfig, episodes: list[tuple[str, int]]) -> str:
         if e.variations_per_task is not None else "every variation of each task"
     )  # fmt: skip
     overall = "all tasks" if e.scoring.overall == "all" else "tasks scoring > 0"
+    counted = "agent actions and simulator moves" if e.limit_moves else "agent actions only"
     notes = f" {e.notes}" if e.notes else ""
     return (
         f"**Protocol `{e.name}`** ({e.source}): {len(episodes)} {e.split} episodes over "
-        f"{len(tasks)} tasks ({how}), {limit}, simplifications `{e.simplifications or 'none'}`"
-        f". Score: the {e.scoring.episode} episode score; groups and overall are means over "
-        f"their tasks (overall: {overall}).{notes}"
+        f"{len(tasks)} tasks ({how}), {limit} (counting {counted}), simplifications "
+        f"`{e.simplifications or 'none'}`. Score: the {e.scoring.episode} episode score; "
+        f"groups and overall are means over their tasks (overall: {overall}).{notes}"
     )
 
 

@@ -77,9 +77,15 @@ class WandbTracker:
             self.run.log({"trajectories": wandb.Image(str(plot))})
         overall = results.groups[-1] if results.groups else None
         if overall is not None:
-            self.run.summary.update(
-                {"overall_score": overall.score, "tokens_per_action": overall.tokens_per_action}
-            )
+            self.run.summary.update({
+                "overall_score": overall.score, "tokens_per_action": overall.tokens_per_action,
+                "overall_score_low": overall.score_low, "overall_score_high": overall.score_high,
+                f"overall_{results.scoring.other_episode}_score": overall.other_score,
+                "overall_success": overall.success, "overall_fatal": overall.fatal,
+                "overall_max_score": overall.max_score,
+            })  # fmt: skip
+        if results.other_overall is not None:
+            self.run.summary["overall_score_other_mean"] = results.other_overall.score
         artifact = wandb.Artifact(f"episodes-{self.run.id}", type="episodes")
         artifact.add_file(str(episodes))
         self.run.log_artifact(artifact)
