@@ -16,7 +16,7 @@ from swiftsage.llm.credentials import redact_secrets
 PRESENTATION_KEYS = ("source", "notes", "scoring", "metrics")
 # protocol keys that leave a run's identity unchanged at these values (runs made before
 # the keys existed keep their folder)
-NEUTRAL_VALUES = {"episodes": None, "step_limits": {}, "limit_moves": True}
+NEUTRAL_VALUES = {"episodes": {}, "step_limits": {}, "limit_moves": True}
 
 
 def eval_identity(eval_cfg: DictConfig) -> dict:

@@ -115,8 +115,9 @@ class EvalConfig:
     split: str = "test"
     variations_per_task: int | None = 10
     tasks: list[str] = field(default_factory=lambda: list(TASK_IDS))
-    # an explicit protocol: task id -> variations (replaces tasks/variations_per_task)
-    episodes: dict[str, list[int]] | None = None
+    # an explicit protocol: task id -> variations (replaces tasks/variations_per_task);
+    # empty: the first variations_per_task variations of each task in tasks
+    episodes: dict[str, list[int]] = field(default_factory=dict)
     step_limit: int = 300
     step_limits: dict[str, int] = field(default_factory=dict)  # per task id, over step_limit
     # the simulator's move counter (`wait` = 11 moves) ends an episode at the limit too, as

@@ -132,7 +132,8 @@ class VerifyReport:
     checks: list[EpisodeCheck]
     bundle_versions: dict[str, str]
     versions: dict[str, str]
-    seconds: float
+    seconds: float  # the replay's wall time
+    episode_seconds: float  # mean seconds per replayed episode (as the records count them)
 
     @property
     def simulator_differs(self) -> bool:
@@ -240,4 +241,6 @@ def verify_bundle(path: Path, workdir: Path, *, num_workers: int = 1) -> VerifyR
         compare(record, finished.get(record.key) or errors.get(record.key))
         for record in bundle.records
     ]
-    return VerifyReport(checks, bundle_versions, versions, seconds)
+    durations = [r.seconds for r in finished.values()]
+    mean = sum(durations) / len(durations) if durations else 0.0
+    return VerifyReport(checks, bundle_versions, versions, seconds, mean)
