@@ -39,7 +39,7 @@ def make_runs(root: Path, variations: int, steps: int, sage_steps: int) -> list[
         "data=tiny", "model=t5_tiny", "trainer=cpu", "trainer.max_steps=100", "logger=none",
         "eval=smoke", "eval.tasks=[4-2,7-1]", "env.num_workers=1", "progress=false",
         f"paths.outputs={root / 'outputs'}", "llm=smollm2_local", "llm.max_tokens=128",
-        "recipe=evaluate",
+        "recipe=evaluate", "env.start_timeout_s=600",
     ]  # fmt: skip
     agents = {
         "swift_only": [f"eval.variations_per_task={variations}", f"eval.step_limit={steps}"],

@@ -6,17 +6,19 @@ from pathlib import Path
 import numpy as np
 import pytest
 from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
 
 from recipes.evaluate import run_identity
 from swiftsage.env import EnvPool
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.metrics import Bootstrap, BootstrapSettings, episode_metrics
 from swiftsage.evaluate.provenance import PROVENANCE_FILE, current_versions, record_provenance
-from swiftsage.evaluate.records import EpisodeRecord, StepLog, final_score
-from swiftsage.evaluate.report import Run, distinguishing_labels, paired_comparison
+from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
+from swiftsage.evaluate.report import Run, distinguishing_labels, paired_comparison, render_report
 from swiftsage.evaluate.results import Scoring, results_csv, results_markdown, summarize
 from swiftsage.evaluate.runner import EvalSettings
 from swiftsage.evaluate.session import select_episodes, settings_from
+from swiftsage.evaluate.sweep import RUN_POINTER, write_summary
 from swiftsage.tasks import TASKS
 
 ETO = Path(__file__).parent / "data" / "eto_sciworld.json"
@@ -183,3 +185,36 @@ def test_a_run_folder_never_mixes_simulator_versions(tmp_path):
     (tmp_path / PROVENANCE_FILE).write_text(json.dumps(saved))
     record_provenance(tmp_path, has_records=True)  # another Python is only recorded
     assert json.loads((tmp_path / PROVENANCE_FILE).read_text())["history"][-1]["python"] == "2.7"
+
+
+def _run_folder(root, k, scores_by_episode):
+    folder = root / "runs" / "swift_only" / f"hash{k}"
+    folder.mkdir(parents=True)
+    config = {"agent": {"name": "swift_only", "paper_row": None}, "data": {"k": k},
+              "eval": {"name": "test10"}, "paths": {"outputs": str(root)}}  # fmt: skip
+    (folder / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
+    log = EpisodeLog(folder / "episodes.jsonl")
+    for (task, variation), scores in scores_by_episode.items():
+        log.append(_record(task, variation, scores, "swift_only"))
+    return folder
+
+
+def test_a_sweep_summary_and_a_report_name_the_swept_values(tmp_path):
+    episodes = {1: {("4-2", 0): [50], ("4-2", 1): [20]}, 5: {("4-2", 0): [80], ("4-2", 1): [60]}}
+    sweep = tmp_path / "multirun"
+    for k, scores in episodes.items():
+        job = sweep / f"data.k={k}"
+        (job / ".hydra").mkdir(parents=True)
+        (job / ".hydra" / "overrides.yaml").write_text(f"- data.k={k}\n- agent=swift_only\n")
+        folder = _run_folder(tmp_path, k, scores)
+        (job / RUN_POINTER).write_text(json.dumps({"run": str(folder)}))
+    points = write_summary(sweep)
+    assert [p.values for p in points] == [{"data.k": "1"}, {"data.k": "5"}]
+    assert [p.overall.score for p in points] == [35, 70]
+    table = (sweep / "sweep.md").read_text()
+    assert "| data.k | run |" in table and "| 5 | data.k=5 | 2 | 70.0 [60.0, 80.0] |" in table
+    assert (sweep / "sweep.png").stat().st_size > 5_000
+    report = render_report(tmp_path / "runs")
+    assert "| Task | data.k=1 | data.k=5 |" in report
+    assert "### data.k=5 − data.k=1, paired by episode" in report
+    assert "| **Overall** | 2 | +35.00 |" in report
