@@ -144,6 +144,9 @@ def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_cfg):
 def test_per_task_step_limits_fall_back_to_the_protocol_limit():
     settings = EvalSettings(step_limit=300, step_limits={"4-2": 15})
     assert settings.limit_for("4-2") == 15 and settings.limit_for("1-1") == 300
+    assert settings.move_limit_for("4-2") == 15  # the simulator's moves count too
+    actions_only = EvalSettings(step_limit=300, step_limits={"4-2": 15}, limit_moves=False)
+    assert actions_only.limit_for("4-2") == 15 and actions_only.move_limit_for("4-2") > 10**9
 
 
 def test_runs_are_labelled_by_the_settings_that_differ():

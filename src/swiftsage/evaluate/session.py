@@ -17,6 +17,7 @@ from swiftsage.evaluate.metrics import BootstrapSettings
 from swiftsage.evaluate.plots import plot_trajectories
 from swiftsage.evaluate.provenance import provenance_line, record_provenance
 from swiftsage.evaluate.records import (
+    CONFIG_FILE,
     RECORDS_FILE,
     EpisodeLog,
     EpisodeRecord,
@@ -63,7 +64,7 @@ def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettin
 
 def step_limits(eval_cfg: DictConfig) -> dict[str, int]:
     """``eval.step_limits`` by task id (an unknown id lists the valid ones)."""
-    limits = {str(k): int(v) for k, v in (eval_cfg.step_limits or {}).items()}
+    limits = {str(k): int(v) for k, v in (eval_cfg.get("step_limits") or {}).items()}
     resolve_tasks(list(limits))
     return limits
 
@@ -210,14 +211,21 @@ def _oracle_records(cfg: DictConfig, wanted: set) -> list[EpisodeRecord]:
     episodes = {key[:2] for key in wanted}
     settings = settings_from(cfg)
     found = []
-    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob(f"*/{RECORDS_FILE}")):
+    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob(f"*/{CONFIG_FILE}")):
         other = OmegaConf.load(path.parent / "config.yaml").eval
         theirs = EvalSettings(other.simplifications, other.step_limit,
-                              step_limits=step_limits(other))  # fmt: skip
+                              step_limits=step_limits(other),
+                              limit_moves=other.get("limit_moves", True))  # fmt: skip
         found += [
-            r for r in finished_by_key(run_records(path.parent)).values()
-            if (r.task_id, r.variation) in episodes and theirs.simplifications ==
-            settings.simplifications and theirs.limit_for(r.task_id) ==
-            settings.limit_for(r.task_id)
-        ]  # fmt: skip
+            r
+            for r in finished_by_key(run_records(path.parent)).values()
+            if (r.task_id, r.variation) in episodes and _same_limits(theirs, settings, r.task_id)
+        ]
     return found
+
+
+def _same_limits(one: EvalSettings, other: EvalSettings, task_id: str) -> bool:
+    """Whether an episode of ``task_id`` plays under the same simplifications and limits."""
+    return (one.simplifications, one.limit_for(task_id), one.move_limit_for(task_id)) == (
+        other.simplifications, other.limit_for(task_id), other.move_limit_for(task_id)
+    )  # fmt: skip
