@@ -93,3 +93,21 @@ def test_in_memory_budget_counts_tokens_and_dollars():
     with pytest.raises(BudgetExceeded, match=r"\$1.0000 of llm.budget.max_usd=1.0"):
         budget.check()
     assert budget.spent.tokens == 50
+
+
+def test_a_cache_only_llm_answers_from_the_cache_or_names_the_missing_key(tmp_path, compose_cfg):
+    from swiftsage.llm import LLM
+    from swiftsage.llm.errors import CacheMiss
+
+    cfg = compose_cfg("llm=gpt4", "llm.cache_only=true", f"llm.cache_dir={tmp_path}")
+    llm = LLM.from_config(cfg.llm)  # no OPENAI_API_KEY needed: it never calls out
+    messages = [{"role": "user", "content": "hi"}]
+    with pytest.raises(CacheMiss) as missing:
+        llm.complete(messages)
+    key = cache_key(llm.model, messages, llm.params)
+    assert missing.value.key == key and key in str(missing.value)
+    ResponseCache(tmp_path).put(key, llm.model, CachedResponse("hello", 7, 1, None))
+    answer = llm.complete(messages)
+    assert answer.text == "hello" and answer.usage.cached and answer.usage.cache_key == key
+    with pytest.raises(CacheMiss, match="sampled call"):
+        llm.complete(messages, temperature=0.5)
