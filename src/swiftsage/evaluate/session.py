@@ -99,7 +99,8 @@ def protocol_card(cfg: DictConfig, episodes: list[tuple[str, int]]) -> str:
     limits = step_limits(e)
     if limits:
         low, high = min(limits.values()), max(limits.values())
-        limit = f"per-task step limits from {low} to {high} (others {e.step_limit})"
+        others = "" if set(tasks) <= set(limits) else f" (others {e.step_limit})"
+        limit = f"per-task step limits from {low} to {high}{others}"
     else:
         limit = f"a step limit of {e.step_limit} for every task"
     how = "listed (task, variation) pairs" if e.episodes else (
