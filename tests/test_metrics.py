@@ -129,6 +129,10 @@ def test_the_eto_protocols_list_exactly_etos_episodes_and_step_limits(compose_cf
         settings = settings_from(cfg)
         assert {t: settings.limit_for(t) for t in limits} == limits
     assert compose_cfg("eval=test_all").eval.variations_per_task is None
+    own = settings_from(compose_cfg("++eval.step_limits={4-2: 15}", "eval.limit_moves=false"))
+    assert (own.limit_for("4-2"), own.limit_for("1-1"), own.limit_moves) == (15, 300, False)
+    with pytest.raises(ConfigError, match="9-9"):
+        settings_from(compose_cfg("++eval.step_limits={9-9: 15}"))
 
 
 def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_cfg):
