@@ -1,21 +1,22 @@
 """Verifying a bundle against making the run: seconds per episode (ratio) and bundle size.
 
-    python benchmarks/verify.py [--run DIR ...] [--variations 2] [--steps 30] [--sage-steps 10]
+    python benchmarks/verify.py [--run DIR ...] [--variations 2] [--steps 30]
 
 Without ``--run`` it makes its own runs under artifacts/bench/verify, all offline on the
-CPU with one simulator worker: ``swift_only`` and ``swiftsage`` with the tiny t5_tiny
-Swift (data=tiny, prepared and trained first if missing) and, for SwiftSage, the in-process
-SmolLM2-135M (``llm=smollm2_local``, the quickstart's LLM), on the short test variations
-of 4-2 and 7-1 (SwiftSage as in the quickstart: one variation each, 10 steps). Each run is
-bundled and verified (one worker); the figures are the mean
-seconds per episode of the run and of its replay, their ratio, the bundle's bytes per
-episode and how many episodes replayed exactly.
+CPU with one simulator worker, on the short test variations of 4-2 and 7-1: ``swift_only``
+and ``swiftsage`` with the tiny t5_tiny Swift (data=tiny, prepared and trained first if
+missing), SwiftSage's Sage answering from the scripted OpenAI-compatible server of the
+tests (instant answers: the figures leave out LLM latency, which a replay never pays).
+Each run is bundled and verified (one worker); the figures are the mean seconds per
+episode of the run and of its replay, their ratio, the bundle's bytes per episode and how
+many episodes replayed exactly.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
+import sys
 import tempfile
 from pathlib import Path
 
@@ -30,28 +31,38 @@ from swiftsage.evaluate.records import finished_by_key, run_records
 from swiftsage.evaluate.verify import verify_bundle
 from swiftsage.swift.training import train_swift
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
+ROOT = Path(__file__).resolve().parents[1]
+CONF = ROOT / "conf"
+sys.path.insert(0, str(ROOT / "tests"))  # the scripted LLM server of the tests
+
+from llm_server import Reply, ScriptedLLMServer  # noqa: E402
 
 
-def make_runs(root: Path, variations: int, steps: int, sage_steps: int) -> list[Path]:
+def _answer(body: dict) -> Reply:
+    """Sage's scripted answers: a plan, then a two-action buffer."""
+    if "Action 1:" in body["messages"][-1]["content"]:
+        return Reply("Action 1: TELEPORT(kitchen)\nAction 2: LOOK(bowl)", prompt_tokens=400)
+    return Reply("Q1: find the thing.\nQ2: go to the kitchen.", prompt_tokens=900)
+
+
+def make_runs(root: Path, variations: int, steps: int) -> list[Path]:
     """The benchmark's own runs (reused when they exist)."""
-    common = [
-        "data=tiny", "model=t5_tiny", "trainer=cpu", "trainer.max_steps=100", "logger=none",
-        "eval=smoke", "eval.tasks=[4-2,7-1]", "env.num_workers=1", "progress=false",
-        f"paths.outputs={root / 'outputs'}", "llm=smollm2_local", "llm.max_tokens=128",
-        "recipe=evaluate", "env.start_timeout_s=600",
-    ]  # fmt: skip
-    agents = {
-        "swift_only": [f"eval.variations_per_task={variations}", f"eval.step_limit={steps}"],
-        "swiftsage": ["eval.variations_per_task=1", f"eval.step_limit={sage_steps}"],
-    }
     folders = []
-    for agent, overrides in agents.items():
-        with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-            cfg = compose("config", overrides=[*common, f"agent={agent}", *overrides])
-        prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
-        train_swift(cfg, Path(tempfile.mkdtemp()))
-        folders.append(evaluate(cfg, root / "hydra" / agent).folder)
+    with ScriptedLLMServer(_answer) as server:
+        common = [
+            "data=tiny", "model=t5_tiny", "trainer=cpu", "trainer.max_steps=100",
+            "logger=none", "eval=smoke", "eval.tasks=[4-2,7-1]", "env.num_workers=1",
+            "progress=false", f"paths.outputs={root / 'outputs'}", "recipe=evaluate",
+            f"eval.variations_per_task={variations}", f"eval.step_limit={steps}",
+            "env.start_timeout_s=600", "llm=vllm", "llm.model=openai/scripted",
+            f"llm.api_base={server.base_url}", f"llm.cache_dir={root / 'llm_cache'}",
+        ]  # fmt: skip
+        for agent in ("swift_only", "swiftsage"):
+            with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+                cfg = compose("config", overrides=[*common, f"agent={agent}"])
+            prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
+            train_swift(cfg, Path(tempfile.mkdtemp()))
+            folders.append(evaluate(cfg, root / "hydra" / agent).folder)
     return folders
 
 
@@ -76,14 +87,11 @@ def main() -> None:
     parser.add_argument("--run", action="append", type=Path, help="a run folder to bundle")
     parser.add_argument("--variations", type=int, default=2)
     parser.add_argument("--steps", type=int, default=30)
-    parser.add_argument("--sage-steps", type=int, default=10)
     parser.add_argument("--root", type=Path, default=Path("artifacts/bench/verify"))
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVM needs the other core
     register_schemas()
-    folders = args.run or make_runs(
-        args.root.resolve(), args.variations, args.steps, args.sage_steps
-    )
+    folders = args.run or make_runs(args.root.resolve(), args.variations, args.steps)
     with tempfile.TemporaryDirectory() as tmp:
         for folder in folders:
             measure(folder, Path(tmp))
