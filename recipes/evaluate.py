@@ -2,20 +2,39 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.factory import agent_factory
 from swiftsage.evaluate.session import EvalRun, evaluate_agent
+from swiftsage.evaluate.sweep import RUN_POINTER
 from swiftsage.llm.credentials import redact_secrets
+
+# how results are computed and described, not how episodes are played
+PRESENTATION_KEYS = ("source", "notes", "scoring", "metrics")
+# protocol keys that leave a run's identity unchanged at these values (runs made before
+# the keys existed keep their folder)
+NEUTRAL_VALUES = {"episodes": {}, "step_limits": {}, "limit_moves": True}
+
+
+def eval_identity(eval_cfg: DictConfig) -> dict:
+    """The ``eval`` settings that change what is played (older runs keep their folder)."""
+    settings = OmegaConf.to_container(eval_cfg, resolve=True, enum_to_str=True)
+    return {
+        key: value
+        for key, value in settings.items()
+        if key not in PRESENTATION_KEYS
+        and not (key in NEUTRAL_VALUES and value == NEUTRAL_VALUES[key])
+    }
 
 
 def run_identity(cfg: DictConfig) -> dict:
     """What makes two evaluation runs the same run (it names the run's folder)."""
     identity = {
         "agent": OmegaConf.to_container(cfg.agent, resolve=True),
-        "eval": OmegaConf.to_container(cfg.eval, resolve=True),
+        "eval": eval_identity(cfg.eval),
         "env": {"deterministic": cfg.env.deterministic},
     }
     if cfg.agent.uses_swift:
@@ -35,6 +54,7 @@ def evaluate(cfg: DictConfig, output_dir: Path) -> EvalRun:
     run = evaluate_agent(cfg, make_agent, identity=run_identity(cfg), policy=policy)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "results.md").write_text(run.table)
+    (output_dir / RUN_POINTER).write_text(json.dumps({"run": str(run.folder)}) + "\n")
     print(
         f"\n{run.summary.finished} episodes played, {run.summary.skipped} already done, "
         f"{run.summary.errors} failed: {run.folder}\n"

@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 
 from swiftsage.evaluate.explorer.data import RunData, page_data, representative
 from swiftsage.evaluate.explorer.tags import TagRules
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
+from swiftsage.evaluate.records import run_records
 
 PLACEHOLDER = "__EXPLORER_DATA__"
 
@@ -22,11 +22,6 @@ def render_page(data: dict[str, Any]) -> str:
     template = resources.files(__package__).joinpath("template.html").read_text("utf-8")
     payload = json.dumps(data, separators=(",", ":"), ensure_ascii=False).replace("</", "<\\/")
     return template.replace(PLACEHOLDER, payload, 1)
-
-
-def run_records(folder: Path) -> list[EpisodeRecord]:
-    """Every record of the run in ``folder``."""
-    return list(EpisodeLog(folder / "episodes.jsonl"))
 
 
 def load_run(folder: Path, episodes: set[tuple[str, int]] | None = None) -> RunData:
