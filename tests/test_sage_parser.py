@@ -55,7 +55,7 @@ CASES = [
     ("action 2: Pour(red paint, wood cup)", ["pour red paint into wood cup"], []),
     ("Action 1: pick(metal pot)", ["pick up metal pot"], []),
     ("Action 1: teleport(living room)", ["teleport to living room"], []),
-    ("Action 1: TELEPORT(Kitchen)", ["teleport to kitchen"], []),
+    ("Action 1: TELEPORT(Kitchen)", ["teleport to Kitchen"], []),  # the simulator reads any case
     ("Action 1: TELEPORT('kitchen')", ["teleport to kitchen"], []),
     ('Action 1: TELEPORT("art studio")', ["teleport to art studio"], []),
     ("Action 1: [TELEPORT(kitchen)]", ["teleport to kitchen"], []),
@@ -68,7 +68,7 @@ CASES = [
     ("Action 1: MOVE(object=metal pot, place=stove)", ["move metal pot to stove"], []),
     (
         "Action 1: USE(thermometer in inventory, unknown substance B)",
-        ["use thermometer in inventory on unknown substance b"],
+        ["use thermometer in inventory on unknown substance B"],
         [],
     ),
     ("Action 1: MIX(bowl (containing sugar, water))", ["mix bowl (containing sugar, water)"], []),
@@ -140,6 +140,7 @@ CASES = [
     ("2. pour red paint into wood cup", ["pour red paint into wood cup"], []),
     ("- move metal pot to stove", ["move metal pot to stove"], []),
     ("Action 3: go to kitchen", ["teleport to kitchen"], []),
+    ("3. Move Unknown Substance B to Green Box", ["move Unknown Substance B to Green Box"], []),
     # what cannot be used, and why
     ("Action 1: GRAB(thermometer)", [], ["unknown action type 'GRAB'"]),
     ("Action 1: POUR(red paint)", [], ["POUR takes 2 argument(s), got 1"]),

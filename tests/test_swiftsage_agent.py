@@ -134,6 +134,17 @@ def test_the_buffer_stops_after_two_consecutive_failures(session, agent, llm_ser
     assert llm_server.count == 2
 
 
+def test_the_buffer_keeps_actions_the_simulator_accepts_in_any_spelling(session, agent, llm_server):
+    llm_server.script(Reply(PLAN), Reply("Action 1: TELEPORT(Kitchen)\nAction 2: LOOK(the Bowl)"))
+    episode = Episode(session, agent)
+    first = episode.step(["fly"])
+    assert first.action == "teleport to Kitchen" and first.action not in episode.view.valid_actions
+    assert episode.view.observation == "You teleport to the kitchen."
+    assert episode.context is None and agent.failures == 0  # "look at the Bowl" is kept
+    assert episode.step().action == "look at the Bowl"
+    assert episode.view.observation.startswith("a bowl")
+
+
 def test_nothing_parsable_twice_falls_back_to_swift(session, agent, llm_server):
     llm_server.script(Reply(PLAN), Reply("I am not sure."), Reply("Still not sure."))
     episode = Episode(session, agent)

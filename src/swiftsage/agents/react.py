@@ -4,8 +4,8 @@ The prompt holds one or two whole train-split oracle trajectories of the task ty
 derived subgoal thoughts (:mod:`swiftsage.baselines.subgoals`), then the episode so far.
 An answer starting with ``prompt.think_prefix`` is a thought: it goes into the history
 (answered by ``prompt.think_observation``), never to the simulator, and the LLM is asked
-again, up to ``max_thoughts`` thoughts per action. An action that is not valid verbatim is
-grounded to the nearest valid action by edit distance. The calls of the thoughts are
+again, up to ``max_thoughts`` thoughts per action. An action the simulator does not accept
+is grounded to the nearest listed valid action by edit distance. The calls of the thoughts are
 charged to the action that follows them, so tokens per action count every call.
 """
 
@@ -78,7 +78,7 @@ class ReActAgent(PromptedAgent):
             info["problem"] = step.problem
             return self.fallback_action
         info["generated"] = step.action
-        grounded = nearest_valid(step.action, view.valid_actions or ())
+        grounded = nearest_valid(step.action, view.valid_actions or (), view.accepts)
         if grounded is None:
             return step.action
         if not grounded.exact:

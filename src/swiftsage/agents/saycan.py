@@ -3,7 +3,9 @@
 Each step the LLM lists its top ``prompt.candidates`` next actions from the history and
 the current state; :class:`~swiftsage.baselines.rerank.SentenceReranker` scores every
 currently valid action by its SentenceBERT similarity to them, and the best valid action
-is executed. An answer with no usable line falls back to ``fallback_action``.
+is executed. The valid actions ranked are the simulator's list plus every candidate the
+simulator accepts that the list spells otherwise (:meth:`EnvView.canonical`). An answer
+with no usable line falls back to ``fallback_action``.
 """
 
 from __future__ import annotations
@@ -20,6 +22,13 @@ from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
+
+
+def rerank_targets(candidates: Sequence[str], view: EnvView) -> list[str]:
+    """The listed valid actions, then each accepted candidate the list does not spell."""
+    listed = list(view.valid_actions or ())
+    extra = [c for c in candidates if view.accepts(c) and view.canonical(c) is None]
+    return listed + list(dict.fromkeys(extra))
 
 
 class SayCanAgent(PromptedAgent):
@@ -46,7 +55,7 @@ class SayCanAgent(PromptedAgent):
         completion = self.llm.complete(self.messages(view), max_tokens=self.prompt.answer_tokens)
         calls = (completion.usage.to_dict(),)
         proposed = parse_candidates(completion.text, self.prompt.candidates)
-        ranked = self.reranker.rank(proposed.actions, view.valid_actions or ())
+        ranked = self.reranker.rank(proposed.actions, rerank_targets(proposed.actions, view))
         info: dict[str, Any] = {"candidates": list(proposed.actions)}
         if proposed.dropped:
             info["dropped"] = list(proposed.dropped)

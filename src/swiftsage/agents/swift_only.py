@@ -17,8 +17,8 @@ def start_step(view: EnvView) -> StepRecord:
 
 
 def is_valid(action: str, view: EnvView) -> bool:
-    valid = view.valid_actions or ()
-    return action in valid or ground_go_to(action, view) in valid
+    """Whether the simulator accepts ``action`` (or the ``teleport to`` it is sent as)."""
+    return view.accepts(action) or view.accepts(ground_go_to(action, view))
 
 
 class SwiftHistory:

@@ -4,7 +4,8 @@ The ``scienceworld`` package's own ``ScienceWorldEnv.step`` computes the full va
 list on every step (25–190 ms, 3–10× the step itself) and offers no JVM options. This
 session talks to the same jar through py4j directly: steps read score, completion and
 moves only, look/inventory are captured before each action, and the valid-action list is
-computed only when :meth:`ScienceWorldSession.valid_actions` is called.
+computed only when :meth:`ScienceWorldSession.valid_actions` is called, and so is the
+parser's table for the validity test (:meth:`ScienceWorldSession.parser_table`).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from swiftsage.env.records import StepRecord
+from swiftsage.env.validity import ParserTable, Trigger
 from swiftsage.errors import ConfigError, SwiftsageError
 from swiftsage.tasks import TaskSpec
 
@@ -53,6 +55,12 @@ DETERMINISTIC_JAVA_OPTS = ("-XX:+UnlockExperimentalVMOptions", "-XX:hashCode=2")
 # under other rules (or none) are never mixed with these.
 DETERMINISTIC_RULES = "constant identity hashes, reseeded random, fresh search plans"
 
+
+# Strings come back from the JVM in pieces of at most this many characters, joined by a
+# character that py4j sends unescaped: py4j writes a reply through an 8,192-character
+# buffer, and a reply longer than that waits ~40 ms for the client's delayed TCP ack.
+_PIECE_CHARS = 8000
+_JOIN = "\x1f"
 
 # A 1 GB heap (uncapped, it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT,
 # so that a JVM's background work does not take the core another worker needs.
@@ -172,6 +180,8 @@ class ScienceWorldSession:
         if self.options.quiet:
             self._silence_jvm()
         self._random = self._search_paths = None
+        self._triggers: dict[str, tuple[Trigger, ...]] = {}  # by simplifications in use
+        self._scala: tuple[Any, Any] | None = None  # Scala classes used to fetch strings
         if self.options.deterministic:
             self._random = self._scala_object("scala.util.Random$")
             paths = self._scala_object("scienceworld.goldagent.PathFinder$")
@@ -290,11 +300,50 @@ class ScienceWorldSession:
         return str(self._call("freeActionInventory"))
 
     def valid_actions(self) -> list[str]:
-        """All valid action strings in the current state (costly: 30–190 ms)."""
-        combos = self._call("getValidActionObjectCombinations")
+        """All valid action strings in the current state (costly: 15–100 ms)."""
+        return self._strings(self._call("getValidActionObjectCombinations").toArray())
+
+    def _strings(self, array: Any) -> list[str]:
+        """A JVM-side array of strings, fetched in a few short replies."""
         with self._jvm() as jvm:
-            joined = str(jvm.java.lang.String.join("\n", combos))
-        return joined.split("\n") if joined else []
+            if self._scala is None:
+                mutable = jvm.scala.collection.mutable
+                self._scala = (mutable.WrappedArray, mutable.StringBuilder)
+            arrays, builder = self._scala
+            joined = arrays.make(array).addString(builder(), _JOIN)
+            size = joined.length()
+            text = "".join(
+                joined.substring(i, min(i + _PIECE_CHARS, size))
+                for i in range(0, size, _PIECE_CHARS)
+            )
+        return text.split(_JOIN) if text else []
+
+    def parser_table(self) -> ParserTable:
+        """What the simulator's input parser matches against now (see
+        :mod:`swiftsage.env.validity`): its triggers and the referents of the objects it
+        sees (every object's too, when an oracle action such as ``teleport to`` exists)."""
+        self._require_episode()
+        with self._jvm():
+            interface = self._server.agentInterface().get()
+            parser = interface.inputParser()
+            if parser.isInAmbiguousState():
+                return ParserTable(choices=int(parser.getNumAmbiguousMatches()))
+            triggers = self._action_triggers(interface)
+            agent = interface.agent()
+            room = agent.getContainer().get()
+            seen = self._strings(parser.getAllReferents(room, True))
+            seen += self._strings(parser.getAllReferents(agent, True))
+            world: list[str] = []
+            if any(trigger.oracle for trigger in triggers):
+                world = self._strings(parser.getAllReferents(interface.universe(), True))
+        return ParserTable.from_raw(triggers, seen, world)
+
+    def _action_triggers(self, interface: Any) -> tuple[Trigger, ...]:
+        """The parser's triggers; they depend only on the simplifications in use."""
+        key = str(self._call("getSimplificationsUsed"))
+        if key not in self._triggers:
+            self._triggers[key] = tuple(_read_triggers(interface.actionHandler().getActions()))
+        return self._triggers[key]
 
     def split_variations(self, split: str) -> list[int]:
         """Variation ids of ``split`` (train/dev/test) for the loaded task."""
@@ -343,3 +392,20 @@ class ScienceWorldSession:
         episode.score, episode.done = score, record.done
         episode.history.append(record)
         return record
+
+
+def _scala_list(items: Any) -> list[Any]:
+    return [items.apply(i) for i in range(items.size())]
+
+
+def _read_triggers(definitions: Any) -> Iterator[Trigger]:
+    """The triggers of the simulator's action definitions, as :class:`Trigger` values."""
+    for definition in definitions:
+        for trigger in _scala_list(definition.triggers()):
+            parts = [
+                tuple(_scala_list(part.orElements()))
+                if part.getClass().getSimpleName() == "ActionExprOR"
+                else None
+                for part in _scala_list(trigger.pattern())
+            ]
+            yield Trigger(str(definition.name()), tuple(parts), bool(definition.isOracleAction()))

@@ -6,6 +6,7 @@ import time
 from dataclasses import dataclass
 
 from swiftsage.env import ScienceWorldSession, StepRecord
+from swiftsage.env.validity import ParserTable
 from swiftsage.tasks import get_task
 
 
@@ -30,7 +31,13 @@ class StepRequest:
 
 @dataclass(frozen=True)
 class EnvView:
-    """What an agent sees: the state after the last step (or after loading)."""
+    """What an agent sees: the state after the last step (or after loading).
+
+    ``valid_actions`` is the simulator's list; ``parser`` (computed with it) tells which
+    strings the simulator accepts (:mod:`swiftsage.env.validity`), and
+    :meth:`accepts` is the validity test every agent uses. A view without a ``parser``
+    (made by hand, or by older code) falls back to membership in the list.
+    """
 
     task_description: str
     observation: str
@@ -43,14 +50,32 @@ class EnvView:
     step: StepRecord | None = None  # the step that led here (None right after loading)
     gold_actions: tuple[str, ...] | None = None
     simulator_s: float = 0.0  # time in the simulator for this view: load or step
-    valid_s: float = 0.0  # of which enumerating the valid actions
+    valid_s: float = 0.0  # of which enumerating the valid actions and reading the parser
+    parser: ParserTable | None = None
+
+    def accepts(self, action: str) -> bool:
+        """Whether the simulator accepts ``action`` now (any letter case, any referent)."""
+        if self.parser is not None:
+            return self.parser.accepts(action)
+        return action in (self.valid_actions or ())
+
+    def canonical(self, action: str) -> str | None:
+        """The valid-list entry that ``action`` is a spelling of (``action`` itself when
+        listed); ``None`` when not accepted or when the list spells it otherwise."""
+        listed = self.valid_actions or ()
+        if self.parser is None:
+            return action if action in listed else None
+        return self.parser.canonical(action, listed)
 
 
-def _valid(session: ScienceWorldSession, wanted: bool) -> tuple[tuple[str, ...] | None, float]:
+def _valid(
+    session: ScienceWorldSession, wanted: bool
+) -> tuple[tuple[str, ...] | None, ParserTable | None, float]:
     if not wanted:
-        return None, 0.0
+        return None, None, 0.0
     start = time.perf_counter()
-    return tuple(session.valid_actions()), time.perf_counter() - start
+    valid, parser = tuple(session.valid_actions()), session.parser_table()
+    return valid, parser, time.perf_counter() - start
 
 
 def ground_go_to(action: str, view: EnvView) -> str:
@@ -58,7 +83,7 @@ def ground_go_to(action: str, view: EnvView) -> str:
     if not action.startswith("go to ") or view.valid_actions is None:
         return action
     teleport = "teleport to " + action.removeprefix("go to ")
-    if teleport in view.valid_actions and action not in view.valid_actions:
+    if view.accepts(teleport) and not view.accepts(action):
         return teleport
     return action
 
@@ -71,7 +96,7 @@ def start_episode(session: ScienceWorldSession, spec: EpisodeSpec) -> EnvView:
         step_limit=spec.step_limit, gold_path=spec.gold_path,
     )  # fmt: skip
     gold = tuple(session.gold_actions()) if spec.gold_path else None
-    valid, valid_s = _valid(session, spec.want_valid)
+    valid, parser, valid_s = _valid(session, spec.want_valid)
     return EnvView(
         task_description=session.task_description(),
         observation=look,
@@ -84,6 +109,7 @@ def start_episode(session: ScienceWorldSession, spec: EpisodeSpec) -> EnvView:
         gold_actions=gold,
         simulator_s=time.perf_counter() - start,
         valid_s=valid_s,
+        parser=parser,
     )
 
 
@@ -92,7 +118,7 @@ def take_step(session: ScienceWorldSession, request: StepRequest) -> EnvView:
     start = time.perf_counter()
     record = session.step(request.action, resolve_ambiguity=request.resolve_ambiguity)
     episode = session.episode
-    valid, valid_s = _valid(session, request.want_valid)
+    valid, parser, valid_s = _valid(session, request.want_valid)
     return EnvView(
         task_description=session.task_description(),
         observation=record.observation,
@@ -105,4 +131,5 @@ def take_step(session: ScienceWorldSession, request: StepRequest) -> EnvView:
         step=record,
         simulator_s=time.perf_counter() - start,
         valid_s=valid_s,
+        parser=parser,
     )

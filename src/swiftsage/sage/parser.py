@@ -6,6 +6,8 @@ repeats (``WAIT() x3``, ``repeat WAIT() 2 times``), and plain ScienceWorld text 
 numbered, bulleted or ``Action`` line or inside a code fence (``2. pick up thermometer``).
 Code fences, numbering, bullets, Markdown and surrounding prose are ignored. Every other
 non-blank line is dropped with the reason, so a trace shows what could not be used.
+Object names keep their letter case (the simulator reads any case, and names such as
+``unknown substance B`` differ from others only by a capital letter).
 """
 
 from __future__ import annotations
@@ -74,7 +76,7 @@ class ParseResult:
 
 def _clean_arg(arg: str) -> str:
     arg = _ARG_KEY.sub("", arg.strip())
-    return " ".join(arg.strip(_ARG_STRIP).split()).lower()
+    return " ".join(arg.strip(_ARG_STRIP).split())  # case kept: `unknown substance B`
 
 
 def _split_args(inner: str) -> list[str]:
@@ -160,7 +162,7 @@ def parse_actions(text: str, table: ActionTable) -> ParseResult:
             dropped.append(Dropped(line, "repeat instruction that refers to other steps"))
             continue
         if not calls and prefixed:
-            found = table.read(body.strip().rstrip(".").lower())
+            found = table.read(body.strip().rstrip("."))
             if found is not None:
                 calls = [(found[0].name, found[1])]
         if not calls:
