@@ -46,6 +46,7 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/evaluate.py
 	$(PY) benchmarks/sage.py
 	$(PY) benchmarks/baselines.py
+	$(PY) benchmarks/validity.py
 
 bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
 	$(PY) benchmarks/gpu.py

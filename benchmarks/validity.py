@@ -13,7 +13,9 @@ Steps the gold path of the first ``--variations`` test variations of every task 
   is then also sent as a step, which must answer "No known action matches that input."
   (0 moves, nothing changes).
 
-It also times, per state, the valid list fetched in one py4j reply (as before), the valid
+A gold action that the simulator itself rejects (a gold path made for a world that came
+out differently, e.g. another pollination outcome in 10-1) is counted apart and ends that
+gold path. It also times, per state, the valid list fetched in one py4j reply (as before), the valid
 list fetched in pieces (now) and the parser table.
 """
 
@@ -56,6 +58,7 @@ class Measured:
     wrong_object: Tally = field(default_factory=Tally)  # simulator-rejected probes
     listed_rejected: Tally = field(default_factory=Tally)  # simulator-rejected list entries
     listed_accepted: Tally = field(default_factory=Tally)  # simulator-accepted list entries
+    gold_rejected: Tally = field(default_factory=Tally)  # gold actions the simulator rejects
     probes_accepted: int = 0  # wrong-object probes the simulator accepted (not counted)
     missed: list[str] = field(default_factory=list)  # gold actions the new test rejects
     one_reply_ms: list[float] = field(default_factory=list)
@@ -63,19 +66,23 @@ class Measured:
     table_ms: list[float] = field(default_factory=list)
 
 
-def simulator_accepts(session: ScienceWorldSession, text: str) -> bool:
-    """The simulator's own parser on ``text`` (nothing runs; an ambiguity is undone)."""
-    interface = session._server.agentInterface().get()
-    parser = interface.inputParser()
-    agent = interface.agent()
-    room = agent.getContainer().get()
-    goals = interface.task().goalSequence()
-    parsed = parser.parse(text, room, interface.universe(), agent, interface.objMonitor(),
-                          goals, room)  # fmt: skip
-    if str(parsed._3()).startswith(AMBIGUOUS):
-        parser.clearAmbiguousState()
-        return True
-    return bool(parsed._1())
+class SimulatorParser:
+    """The simulator's own parser in the current state (nothing runs; ambiguity undone)."""
+
+    def __init__(self, session: ScienceWorldSession) -> None:
+        interface = session._server.agentInterface().get()
+        self.parser = interface.inputParser()
+        agent = interface.agent()
+        room = agent.getContainer().get()
+        self.args = (room, interface.universe(), agent, interface.objMonitor(),
+                     interface.task().goalSequence(), room)  # fmt: skip
+
+    def accepts(self, text: str) -> bool:
+        parsed = self.parser.parse(text, *self.args)
+        if str(parsed._3()).startswith(AMBIGUOUS):
+            self.parser.clearAmbiguousState()
+            return True
+        return bool(parsed._1())
 
 
 def valid_in_one_reply(session: ScienceWorldSession) -> list[str]:
@@ -123,27 +130,33 @@ def measure(session: ScienceWorldSession, job: tuple[str, int, int, int]) -> Mea
         out.pieces_ms.append(1000 * (middle - start))
         out.table_ms.append(1000 * (time.perf_counter() - middle))
         listed = set(valid)
+        simulator = None if table.choices else SimulatorParser(session)
+        if simulator is not None and not simulator.accepts(action):
+            out.gold_rejected.add(action in listed, table.accepts(action))
+            confirm_rejected(session, action)
+            break
         out.gold.add(action in listed, table.accepts(action))
         if not table.accepts(action):
             out.missed.append(f"{task_id}/{variation}: {action}")
-        if not table.choices:
+        if simulator is not None:
             upper = action.upper()
             out.gold_upper.add(upper in listed, table.accepts(upper))
             probe = wrong_object(action, table, rng)
-            if probe is not None and simulator_accepts(session, probe):
+            if probe is not None and simulator.accepts(probe):
                 out.probes_accepted += 1
             elif probe is not None:
                 out.wrong_object.add(probe in listed, table.accepts(probe))
                 confirm_rejected(session, probe)
             for entry in rng.sample(valid, min(listed_per_state, len(valid))):
-                if simulator_accepts(session, entry):
+                if simulator.accepts(entry):
                     out.listed_accepted.add(True, table.accepts(entry))
                 else:
                     out.listed_rejected.add(True, table.accepts(entry))
                     confirm_rejected(session, entry)
         record = session.step(action, resolve_ambiguity=False)
         if record.observation == REJECTED:
-            raise RuntimeError(f"{task_id}/{variation}: the gold action {action!r} was rejected")
+            raise RuntimeError(f"{task_id}/{variation}: the simulator's parser accepted the "
+                               f"gold action {action!r}, its step rejected it")  # fmt: skip
     return out
 
 
@@ -172,7 +185,10 @@ def summarize(results: list, args: argparse.Namespace, seconds: float) -> None:
             continue
         m = result.value
         per_task[result.key[0]].merge(m.gold)
-        for name in ("gold", "gold_upper", "wrong_object", "listed_rejected", "listed_accepted"):
+        for name in (
+            "gold", "gold_upper", "wrong_object", "listed_rejected", "listed_accepted",
+            "gold_rejected",
+        ):  # fmt: skip
             getattr(total, name).merge(getattr(m, name))
         total.probes_accepted += m.probes_accepted
         total.missed += m.missed
@@ -189,6 +205,7 @@ def summarize(results: list, args: argparse.Namespace, seconds: float) -> None:
         ("rejected: gold with a wrong object, judged invalid", total.wrong_object, True),
         ("rejected: listed entries, judged invalid", total.listed_rejected, True),
         ("accepted: listed entries, judged valid", total.listed_accepted, False),
+        ("rejected: gold actions (path ends), judged invalid", total.gold_rejected, True),
     ]
     for label, tally, invert in rows:
         old, new = (tally.n - tally.old, tally.n - tally.new) if invert else (tally.old, tally.new)

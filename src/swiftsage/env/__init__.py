@@ -10,15 +10,19 @@ from swiftsage.env.session import (
     room_of,
     validate_simplifications,
 )
+from swiftsage.env.validity import ParserTable, Trigger, simulator_text
 
 __all__ = [
     "EnvPool",
     "JobResult",
     "JvmOptions",
+    "ParserTable",
     "ScienceWorldSession",
     "SimulatorDied",
     "SimulatorError",
     "StepRecord",
+    "Trigger",
     "room_of",
+    "simulator_text",
     "validate_simplifications",
 ]
