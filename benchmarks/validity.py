@@ -14,9 +14,10 @@ Steps the gold path of the first ``--variations`` test variations of every task 
   (0 moves, nothing changes).
 
 A gold action that the simulator itself rejects (a gold path made for a world that came
-out differently, e.g. another pollination outcome in 10-1) is counted apart and ends that
-gold path. It also times, per state, the valid list fetched in one py4j reply (as before), the valid
-list fetched in pieces (now) and the parser table.
+out differently, e.g. another pollination outcome in 10-1: an object the path names does
+not exist, or an action the path expects to run asks which object was meant) is counted
+apart and ends that gold path. It also times, per state, the valid list fetched in one
+py4j reply (as before), the valid list fetched in pieces (now) and the parser table.
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ from swiftsage.env.validity import ParserTable, simulator_text
 from swiftsage.tasks import TASK_IDS, get_task
 
 REJECTED = "No known action matches that input."
+NOT_A_CHOICE = "Unknown action."  # the answer to anything but an option number
 AMBIGUOUS = "Ambiguous request"
 
 
@@ -134,6 +136,12 @@ def measure(session: ScienceWorldSession, job: tuple[str, int, int, int]) -> Mea
         if simulator is not None and not simulator.accepts(action):
             out.gold_rejected.add(action in listed, table.accepts(action))
             confirm_rejected(session, action)
+            break
+        if simulator is None and not action.isdigit():  # an ambiguity the oracle did not meet
+            out.gold_rejected.add(action in listed, table.accepts(action))
+            observation = str(session._call("step", action))
+            if not observation.startswith(NOT_A_CHOICE):
+                raise RuntimeError(f"{action!r} answered an ambiguity with {observation!r}")
             break
         out.gold.add(action in listed, table.accepts(action))
         if not table.accepts(action):
