@@ -82,13 +82,10 @@ class ParserTable:
         world_referents: Iterable[str] = (),
         choices: int = 0,
     ) -> ParserTable:
-        """A table from referents as the JVM lists them (lower case, not yet tokenised)."""
-        return cls(
-            tuple(triggers),
-            frozenset(map(simulator_text, referents)),
-            frozenset(map(simulator_text, world_referents)),
-            choices,
-        )
+        """A table from referents as the JVM lists them (lower case, not yet tokenised);
+        the world's referents include the reachable ones."""
+        seen = frozenset(map(simulator_text, referents))
+        return cls(tuple(triggers), seen, seen | set(map(simulator_text, world_referents)), choices)
 
     def accepts(self, action: str) -> bool:
         """Whether the simulator accepts ``action`` (runs it or asks which reading)."""
@@ -102,7 +99,7 @@ class ParserTable:
             return
         text = simulator_text(action)
         for trigger in self.triggers:
-            names = self.world_referents | self.referents if trigger.oracle else self.referents
+            names = self.world_referents if trigger.oracle else self.referents
             for referents in self._fill(text, trigger.parts, names):
                 yield Reading(trigger, referents)
 
