@@ -58,6 +58,7 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/sage.py
 	$(PY) benchmarks/baselines.py
 	$(PY) benchmarks/explorer.py
+	$(PY) benchmarks/validity.py
 
 bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
 	$(PY) benchmarks/gpu.py

@@ -3,7 +3,9 @@
 Each step the LLM lists its top ``prompt.candidates`` next actions from the history and
 the current state; :class:`~swiftsage.baselines.rerank.SentenceReranker` scores every
 currently valid action by its SentenceBERT similarity to them, and the best valid action
-is executed. An answer with no usable line falls back to ``fallback_action``.
+is executed. The valid actions ranked are the simulator's list plus every candidate the
+simulator accepts that the list spells otherwise (:meth:`EnvView.canonical`). An answer
+with no usable line falls back to ``fallback_action``.
 
 As released (``agent/rules=saycan_original``, ORIGINAL_CODE.md F2): ``prompt.call`` asks
 for 5 one-line samples at temperature 0.5, the released grounding (F0) with SentenceBERT
@@ -24,6 +26,13 @@ from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
+
+
+def rerank_targets(candidates: Sequence[str], view: EnvView) -> list[str]:
+    """The listed valid actions, then each accepted candidate the list does not spell."""
+    listed = list(view.valid_actions or ())
+    extra = [c for c in candidates if view.accepts(c) and view.canonical(c) is None]
+    return listed + list(dict.fromkeys(extra))
 
 
 class SayCanAgent(PromptedAgent):
@@ -56,7 +65,7 @@ class SayCanAgent(PromptedAgent):
             grounded = self.ground_released(proposals or [""], view, self.reranker.embed)
             info["grounding"] = grounded.how
             return Decision(grounded.action or self.fallback_action, self.name, calls, info)
-        ranked = self.reranker.rank(proposals, view.valid_actions or ())
+        ranked = self.reranker.rank(proposals, rerank_targets(proposals, view))
         if not ranked:
             info["fallback"] = "no candidate" if not proposals else "no valid action"
             return Decision(self.fallback_action, self.name, calls, info)

@@ -25,8 +25,8 @@ def start_step(view: EnvView) -> StepRecord:
 
 
 def is_valid(action: str, view: EnvView) -> bool:
-    valid = view.valid_actions or ()
-    return action in valid or ground_go_to(action, view) in valid
+    """Whether the simulator accepts ``action`` (or the ``teleport to`` it is sent as)."""
+    return view.accepts(action) or view.accepts(ground_go_to(action, view))
 
 
 def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
