@@ -49,6 +49,7 @@ def quickstart_runs(tiny_stack, compose_cfg, tmp_path_factory):
             "llm.model=openai/scripted",
             f"llm.api_base={server.base_url}",
             "llm.retry.max_retries=0",
+            f"llm.cache_dir={outputs / 'llm_cache'}",  # answered by this server, not a cache
         )
         swiftsage = evaluate(cfg, outputs / "s")
     return outputs, cfg, oracle, swiftsage

@@ -260,7 +260,7 @@ def test_the_released_swiftsage_end_to_end_with_the_tiny_policy(
         "prompt=sage_original", "eval=smoke", "eval.tasks=[4-2]", "eval.variations_per_task=1",
         "eval.step_limit=15", "llm=vllm", "llm.model=openai/scripted",
         f"llm.api_base={llm_server.base_url}", "llm.retry.max_retries=0",
-        f"paths.outputs={tmp_path}",
+        f"paths.outputs={tmp_path}", f"llm.cache_dir={tmp_path / 'llm_cache'}",
     )  # fmt: skip
     run = evaluate(cfg, tmp_path / "hydra")
     assert run.summary.errors == 0

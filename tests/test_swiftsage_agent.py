@@ -187,6 +187,7 @@ def test_swiftsage_end_to_end_with_the_tiny_policy(tiny_stack, compose_cfg, llm_
         "eval.variations_per_task=1", "eval.step_limit=12", "llm=vllm",
         "llm.model=openai/scripted", f"llm.api_base={llm_server.base_url}",
         "llm.retry.max_retries=0", f"paths.outputs={tmp_path}",
+        f"llm.cache_dir={tmp_path / 'llm_cache'}",  # the server answers, not another test's cache
     )  # fmt: skip
     run = evaluate(cfg, tmp_path / "hydra")
     [record] = run.results.tasks
