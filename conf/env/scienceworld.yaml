@@ -4,6 +4,9 @@ defaults:
   - _self_
 
 num_workers: 2            # JVMs side by side (each ~1 GB with the heap cap below)
+worlds_per_jvm: 1         # evaluation: worlds per JVM, so episodes in flight =
+                          # num_workers x worlds_per_jvm (LLM-bound agents: 4-8; README,
+                          # Concurrency)
 # a 1 GB heap (uncapped it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT
 # leave the other core to the other worker (measured: README, Benchmarks)
 java_opts: ["-Xmx1g", "-XX:+UseParallelGC", "-XX:ParallelGCThreads=1",

@@ -30,6 +30,7 @@ class EnvConfig:
     """The simulator workers and the episode settings used for evaluation."""
 
     num_workers: int = 2
+    worlds_per_jvm: int = 1  # evaluation: simulated worlds (episodes in flight) per JVM
     java_opts: list[str] = field(default_factory=lambda: list(JAVA_OPTS))
     quiet: bool = True
     deterministic: bool = True

@@ -1,6 +1,8 @@
-"""A pool of worker processes, each owning one ScienceWorld JVM.
+"""A pool of worker processes, each owning one ScienceWorld JVM with one or more worlds.
 
-Jobs are plain picklable functions ``fn(session, payload)``. A worker whose JVM dies
+Jobs are plain picklable functions ``fn(session, payload)``. Pinned calls address a slot,
+one world (``worlds_per_jvm`` slots per worker); the worlds of a worker take turns, one
+call at a time, in the order the calls were submitted. A worker whose JVM dies
 restarts it and the job is retried; a worker process that dies (killed, crashed) is
 replaced and its job retried; after ``max_attempts`` a job is reported as failed. Every
 JVM is closed when the pool closes, on Ctrl-C too (workers ignore SIGINT and shut down on
@@ -48,47 +50,77 @@ def _terminate(*_: object) -> None:
     sys.exit(0)
 
 
-def _worker_main(conn: Connection, options: JvmOptions) -> None:
-    """Worker loop: start a JVM, then run jobs until told to stop."""
+def _open_worlds(options: JvmOptions, count: int) -> list[ScienceWorldSession]:
+    """One JVM and ``count`` worlds on it (the first owns the JVM)."""
+    host = ScienceWorldSession(options)
+    return [host, *(ScienceWorldSession(host=host) for _ in range(count - 1))]
+
+
+def _close_worlds(worlds: list[ScienceWorldSession]) -> None:
+    for world in reversed(worlds):
+        world.close()
+
+
+def _worker_main(conn: Connection, options: JvmOptions, worlds_per_jvm: int) -> None:
+    """Worker loop: start a JVM and its worlds, then run jobs until told to stop.
+
+    A dead JVM takes every world with it: all are reopened for the next job (an episode
+    that lived in another world then fails its next step and is reported as an error).
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, _terminate)
-    session: ScienceWorldSession | None = None
+    worlds: list[ScienceWorldSession] = []
     try:
         try:
-            session = ScienceWorldSession(options)
+            worlds = _open_worlds(options, worlds_per_jvm)
         except SimulatorError as err:
             conn.send(("fatal", str(err)))
             return
         conn.send(("ready", None))
         while (message := conn.recv()) is not None:
-            fn, payload = message
+            world, fn, payload = message
             try:
-                if session is None or not session.alive:
-                    session = ScienceWorldSession(options)
-                conn.send(("ok", fn(session, payload)))
+                if not worlds or not worlds[0].alive:
+                    _close_worlds(worlds)
+                    worlds = _open_worlds(options, worlds_per_jvm)
+                conn.send(("ok", fn(worlds[world], payload)))
             except SimulatorDied as err:
-                session.close()
-                session = None
+                _close_worlds(worlds)
+                worlds = []
                 conn.send(("died", str(err)))
             except Exception:
                 conn.send(("error", traceback.format_exc(limit=8)))
     except (EOFError, BrokenPipeError, KeyboardInterrupt):
         pass
     finally:
-        if session is not None:
-            session.close()
+        _close_worlds(worlds)
+
+
+Job = tuple[Hashable, Any, int]  # key, payload, attempts
 
 
 class _Worker:
-    def __init__(self, ctx: Any, options: JvmOptions, index: int) -> None:
+    """One worker process: its slots' jobs (one running, the others waiting their turn)."""
+
+    def __init__(self, ctx: Any, options: JvmOptions, index: int, worlds: int) -> None:
         self.conn, child = ctx.Pipe()
         self.process = ctx.Process(
-            target=_worker_main, args=(child, options), name=f"sw-worker-{index}", daemon=True
-        )
+            target=_worker_main, args=(child, options, worlds), name=f"sw-worker-{index}",
+            daemon=True,
+        )  # fmt: skip
         self.process.start()
         child.close()
-        self.job: tuple[Hashable, Any, int] | None = None
+        self.jobs: dict[int, Job] = {}  # world -> its job, sent or waiting
+        self.waiting: deque[tuple[int, Callable]] = deque()  # (world, fn) not yet sent
+        self.running: int | None = None  # the world whose job the process is running
         self.abandoned = False
+
+    def send_next(self) -> None:
+        """Hand the process the next waiting job, if it is free."""
+        if self.running is None and self.waiting:
+            world, fn = self.waiting.popleft()
+            self.running = world
+            self.conn.send((world, fn, self.jobs[world][1]))
 
     def await_ready(self, timeout: float) -> None:
         if not self.conn.poll(timeout):
@@ -110,7 +142,8 @@ class _Worker:
 class EnvPool:
     """``num_workers`` simulator processes that run jobs side by side.
 
-    Use as a context manager; :meth:`map_unordered` yields results as they finish.
+    Use as a context manager; :meth:`map_unordered` yields results as they finish. Each
+    process hosts ``worlds_per_jvm`` worlds: ``num_workers * worlds_per_jvm`` slots.
     """
 
     def __init__(
@@ -120,9 +153,14 @@ class EnvPool:
         *,
         max_attempts: int = 3,
         start_timeout_s: float = 120.0,
+        worlds_per_jvm: int = 1,
     ) -> None:
-        if num_workers < 1:
-            raise ValueError(f"num_workers must be >= 1, got {num_workers}")
+        if num_workers < 1 or worlds_per_jvm < 1:
+            raise ValueError(
+                f"num_workers and worlds_per_jvm must be >= 1, got {num_workers} and "
+                f"{worlds_per_jvm}"
+            )
+        self.worlds_per_jvm = worlds_per_jvm
         self.options = options or JvmOptions()
         self.max_attempts = max_attempts
         self.start_timeout_s = start_timeout_s
@@ -138,11 +176,19 @@ class EnvPool:
         self.restarts = 0
 
     def _spawn(self, index: int) -> _Worker:
-        return _Worker(self._ctx, self.options, index)
+        return _Worker(self._ctx, self.options, index, self.worlds_per_jvm)
 
     @property
     def num_workers(self) -> int:
         return len(self._workers)
+
+    @property
+    def slots(self) -> int:
+        """Worlds in the pool: how many episodes can be in flight."""
+        return len(self._workers) * self.worlds_per_jvm
+
+    def _slot(self, index: int) -> tuple[_Worker, int]:
+        return self._workers[index // self.worlds_per_jvm], index % self.worlds_per_jvm
 
     def __enter__(self) -> EnvPool:
         return self
@@ -162,6 +208,7 @@ class EnvPool:
         self.restarts += 1
         fresh = self._spawn(index)
         fresh.await_ready(self.start_timeout_s)
+        fresh.jobs, fresh.waiting = worker.jobs, worker.waiting  # the other worlds' turns
         self._workers[index] = fresh
         return fresh
 
@@ -180,8 +227,10 @@ class EnvPool:
             yield from self._run(fn, queue)
         finally:
             for worker in self._workers:
-                if worker.job is not None:  # the caller stopped early: drop the stale job
-                    worker.job, worker.abandoned = None, True
+                if worker.jobs:  # the caller stopped early: drop the stale jobs
+                    worker.jobs.clear()
+                    worker.waiting.clear()
+                    worker.running, worker.abandoned = None, True
                     worker.stop(timeout=1.0)
 
     def _run(
@@ -206,49 +255,60 @@ class EnvPool:
     # -- pinned calls: the building blocks for stepping episodes that live in workers ----
 
     def idle(self) -> list[int]:
-        """Indices of the workers with no call in flight."""
-        return [i for i, w in enumerate(self._workers) if w.job is None]
+        """The slots with no call in flight or waiting."""
+        return [i for i in range(self.slots) if not self._has_job(i)]
 
     def busy(self) -> list[int]:
-        return [i for i, w in enumerate(self._workers) if w.job is not None]
+        return [i for i in range(self.slots) if self._has_job(i)]
+
+    def _has_job(self, index: int) -> bool:
+        worker, world = self._slot(index)
+        return world in worker.jobs
 
     def submit(
         self, index: int, key: Hashable, fn: JobFn[P, R], payload: P, *, attempts: int = 1
     ) -> None:
-        """Start ``fn(session, payload)`` on worker ``index`` (which must be idle)."""
-        worker = self._workers[index]
-        if worker.job is not None:
-            raise RuntimeError(f"worker {index} is busy")
-        worker.job = (key, payload, attempts)
-        worker.conn.send((fn, payload))
+        """Queue ``fn(session, payload)`` on slot ``index`` (which must be idle)."""
+        worker, world = self._slot(index)
+        if world in worker.jobs:
+            raise RuntimeError(f"slot {index} is busy")
+        worker.jobs[world] = (key, payload, attempts)
+        worker.waiting.append((world, fn))
+        worker.send_next()
 
-    def gather(self) -> list[tuple[int, JobResult]]:
-        """Wait until at least one call finishes; return every finished one, by worker.
+    def gather(self, wake: int | None = None) -> list[tuple[int, JobResult]]:
+        """Wait until at least one call finishes; return every finished one, by slot.
 
-        Nothing is retried here: a call whose JVM or worker died comes back as an error
-        (the episode it belonged to is gone) and the worker is ready for the next call.
+        ``wake``: a file descriptor that also ends the wait when readable (the caller's
+        other work); the result may then be empty. Nothing is retried here: a call whose
+        JVM or worker died comes back as an error (the episode it belonged to is gone) and
+        the slot is ready for the next call.
         """
-        return [(index, result) for index, result, _ in self._receive()]
+        return [(index, result) for index, result, _ in self._receive(wake)]
 
-    def _receive(self) -> list[tuple[int, JobResult, Any]]:
-        busy = {w.conn: i for i, w in enumerate(self._workers) if w.job is not None}
+    def _receive(self, wake: int | None = None) -> list[tuple[int, JobResult, Any]]:
+        busy = {w.conn: w for w in self._workers if w.running is not None}
         if not busy:
             return []
         finished = []
-        for conn in wait(list(busy)):
-            index = busy[conn]
-            worker = self._workers[index]
-            key, payload, attempts = worker.job
-            worker.job = None
+        for conn in wait([*busy, *(() if wake is None else (wake,))]):
+            if conn == wake:
+                continue
+            worker = busy[conn]
+            position = self._workers.index(worker)
+            world, worker.running = worker.running, None
+            key, payload, attempts = worker.jobs.pop(world)
             try:
                 status, detail = conn.recv()
             except (EOFError, OSError):
                 status, detail = "died", "the worker process exited"
-                self._replace(worker)
+                worker = self._replace(worker)
+            index = position * self.worlds_per_jvm + world
             if status == "ok":
                 finished.append((index, JobResult(key, detail, None, attempts), payload))
             else:
                 finished.append(
                     (index, JobResult(key, None, f"{status}: {detail}", attempts), payload)
                 )
+            worker.send_next()
         return finished

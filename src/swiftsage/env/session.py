@@ -5,6 +5,12 @@ list on every step (25–190 ms, 3–10× the step itself) and offers no JVM opt
 session talks to the same jar through py4j directly: steps read score, completion and
 moves only, look/inventory are captured before each action, and the valid-action list is
 computed only when :meth:`ScienceWorldSession.valid_actions` is called.
+
+One JVM can host several worlds: ``ScienceWorldSession(host=other)`` opens a second
+simulator interface on ``other``'s JVM. The simulator's random generator is JVM-global
+(``scala.util.Random``), so a deterministic session owns its own generator, seeded at each
+load, and installs it in the JVM before each of its calls: an episode then draws the same
+numbers whatever the other worlds of its JVM do between its steps.
 """
 
 from __future__ import annotations
@@ -131,15 +137,50 @@ class EpisodeState:
     history: list[StepRecord] = field(default_factory=list)
 
 
-class ScienceWorldSession:
-    """A single simulator. Not thread-safe: use one session per process or thread."""
+class _SharedJvm:
+    """What the worlds of one JVM share: the gateway, the random generator's slot, the
+    oracle's search-plan cache, and which world's generator is installed."""
 
-    def __init__(self, options: JvmOptions | None = None) -> None:
-        self.options = options or JvmOptions()
+    def __init__(self, gateway: Any, deterministic: bool) -> None:
+        self.gateway = gateway
+        self.random_module = self.random_slot = self.search_paths = None
+        self.active: ScienceWorldSession | None = None
+        if deterministic:
+            jvm = gateway.jvm
+            self.random_module = _scala_object(jvm, "scala.util.Random$")
+            self.random_slot = jvm.java.lang.Class.forName("scala.util.Random").getDeclaredField(
+                "self"
+            )
+            self.random_slot.setAccessible(True)
+            paths = _scala_object(jvm, "scienceworld.goldagent.PathFinder$")
+            self.search_paths = paths.precomputedExhaustivePaths()
+
+
+def _scala_object(jvm: Any, class_name: str) -> Any:
+    """The JVM's instance of a Scala ``object`` (its ``MODULE$`` field)."""
+    return jvm.java.lang.Class.forName(class_name).getField("MODULE$").get(None)
+
+
+class ScienceWorldSession:
+    """One simulated world, on its own JVM or (``host``) on another session's JVM.
+
+    Not thread-safe: the worlds of one JVM are driven from one thread, one call at a time.
+    """
+
+    def __init__(
+        self, options: JvmOptions | None = None, *, host: ScienceWorldSession | None = None
+    ) -> None:
+        self.options = host.options if host is not None else options or JvmOptions()
         self._gateway = None
         self._server = None
+        self._shared: _SharedJvm | None = None
+        self._random = None  # this world's generator (deterministic sessions, once loaded)
+        self._owns_jvm = host is None
         self.episode: EpisodeState | None = None
-        self._start()
+        if host is None:
+            self._start()
+        else:
+            self._join(host)
 
     # -- lifecycle ---------------------------------------------------------------------
 
@@ -171,16 +212,15 @@ class ScienceWorldSession:
         self._server = self._gateway.jvm.scienceworld.runtime.pythonapi.PythonInterface()
         if self.options.quiet:
             self._silence_jvm()
-        self._random = self._search_paths = None
-        if self.options.deterministic:
-            self._random = self._scala_object("scala.util.Random$")
-            paths = self._scala_object("scienceworld.goldagent.PathFinder$")
-            self._search_paths = paths.precomputedExhaustivePaths()
+        self._shared = _SharedJvm(self._gateway, self.options.deterministic)
 
-    def _scala_object(self, class_name: str) -> Any:
-        """The JVM's instance of a Scala ``object`` (its ``MODULE$`` field)."""
-        jvm_class = self._gateway.jvm.java.lang.Class.forName(class_name)
-        return jvm_class.getField("MODULE$").get(None)
+    def _join(self, host: ScienceWorldSession) -> None:
+        """Open another world on ``host``'s JVM."""
+        if host._gateway is None:
+            raise SimulatorDied("the host session is closed")
+        self._gateway, self._shared = host._gateway, host._shared
+        with self._jvm() as jvm:
+            self._server = jvm.scienceworld.runtime.pythonapi.PythonInterface()
 
     def _silence_jvm(self) -> None:
         """Send the simulator's debug printing (~75 KB per step) to a null stream."""
@@ -190,9 +230,9 @@ class ScienceWorldSession:
         jvm.scala.Console.setOut(null)
 
     def close(self) -> None:
-        """Shut the JVM down (idempotent)."""
+        """Shut the JVM down (idempotent); a guest world only lets go of it."""
         gateway, self._gateway, self._server = self._gateway, None, None
-        if gateway is None:
+        if gateway is None or not self._owns_jvm:
             return
         proc = gateway.java_process
         try:
@@ -227,9 +267,17 @@ class ScienceWorldSession:
             raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
 
     def _call(self, method: str, *args: object) -> Any:
-        """Call a method of the simulator's Python interface."""
+        """Call a method of this world's simulator interface (its generator installed)."""
         with self._jvm():
+            self._activate()
             return getattr(self._server, method)(*args)
+
+    def _activate(self) -> None:
+        """Install this world's random generator in the JVM, unless it already is."""
+        shared = self._shared
+        if self._random is not None and shared.active is not self:
+            shared.random_slot.set(shared.random_module, self._random)
+            shared.active = self
 
     # -- episodes ----------------------------------------------------------------------
 
@@ -244,7 +292,7 @@ class ScienceWorldSession:
     ) -> str:
         """Load ``variation`` of ``task`` and return the initial ``look around`` text.
 
-        A deterministic session first reseeds the simulator's random generator from
+        A deterministic session first gives its world a random generator seeded from
         (task, variation) and empties the oracle's cache of room-search plans (stock 1.2.3
         keeps the plan made in the first world that needed one and reuses it in every later
         world, so a gold path depended on what was loaded before). ``reset()`` is never
@@ -252,10 +300,11 @@ class ScienceWorldSession:
         long tasks).
         """
         simplifications = validate_simplifications(simplifications, task)
-        if self._random is not None:
-            with self._jvm():
-                self._random.setSeed(episode_seed(task, variation))
-                self._search_paths.clear()
+        if self._shared.random_slot is not None:
+            with self._jvm() as jvm:
+                self._random = jvm.java.util.Random(episode_seed(task, variation))
+                self._shared.active = None
+                self._shared.search_paths.clear()
         self._call("load", task.sw_name, int(variation), simplifications, bool(gold_path))
         look = str(self._call("freeActionLook"))
         if look.startswith("ERROR"):

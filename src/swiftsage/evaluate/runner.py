@@ -1,21 +1,21 @@
-"""The evaluation loop: episodes in parallel over the worker pool, Swift batched across them."""
+"""The evaluation loop: episodes in parallel over the worker pool, Swift batched across
+them, agents' decisions (their LLM calls) overlapping on threads."""
 
 from __future__ import annotations
 
 import logging
-import statistics
 import time
 import traceback
 from collections import deque
 from collections.abc import Callable, Sequence
+from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Protocol
 
-from tqdm.auto import tqdm
-
-from swiftsage.agents.base import Agent, Decision, EpisodeInfo
+from swiftsage.agents.base import Agent, Decision, EpisodeInfo, Retry
 from swiftsage.env import EnvPool
 from swiftsage.env.session import episode_seed
+from swiftsage.evaluate.decisions import Decisions
 from swiftsage.evaluate.episode import (
     EnvView,
     EpisodeSpec,
@@ -24,6 +24,7 @@ from swiftsage.evaluate.episode import (
     start_episode,
     take_step,
 )
+from swiftsage.evaluate.progress import EvalProgress
 from swiftsage.evaluate.records import (
     EpisodeLog,
     EpisodeRecord,
@@ -65,7 +66,7 @@ class RunSummary:
     tokens: int = 0  # LLM tokens of the episodes played in this run
     # where the time went (seconds): simulator steps and loads (valid-action lists
     # included), valid-action lists alone, Swift's batched proposals, agents' own work
-    # (Sage's LLM calls included)
+    # (Sage's LLM calls included; summed over episodes, which overlap)
     timings: dict[str, float] = field(
         default_factory=lambda: {"simulator": 0.0, "valid_actions": 0.0, "swift": 0.0,
                                  "agent": 0.0}
@@ -86,8 +87,20 @@ class _Episode:
     trial_start: int = 0  # index in ``steps`` where the current trial began
 
 
+@dataclass(frozen=True)
+class _Closed:
+    """A trial's end as the agent saw it: another trial (``again``) or the episode's end."""
+
+    again: Retry | None
+
+
 class Evaluator:
-    """Runs ``(task_id, variation)`` episodes of one agent and appends them to the log."""
+    """Runs ``(task_id, variation)`` episodes of one agent and appends them to the log.
+
+    One episode per pool slot is in flight. An episode alternates between the simulator
+    (a load or a step in its slot) and its agent (``act``, or ``retry`` at a trial's end,
+    on a thread of :class:`Decisions`), so while one waits on its LLM the others step.
+    """
 
     def __init__(
         self,
@@ -122,14 +135,9 @@ class Evaluator:
         todo = deque(e for e in episodes if (*e, self.agent_name, self.config_hash) not in done)
         summary.skipped = summary.planned - len(todo)
         scores = [done[k].score for k in done if k[2:] == (self.agent_name, self.config_hash)]
-        bar = tqdm(
-            total=summary.planned,
-            initial=summary.skipped,
-            desc=f"evaluate {self.agent_name}",
-            unit="ep",
-            disable=not self.progress,
-            dynamic_ncols=True,
-        )
+        bar = EvalProgress(total=summary.planned, done=summary.skipped, agent=self.agent_name,
+                           enabled=self.progress)  # fmt: skip
+        self._run = _RunState(summary, bar, scores, Decisions(self.pool.slots))
         running: dict[int, _Episode] = {}
         try:
             while todo or running:
@@ -137,18 +145,23 @@ class Evaluator:
                     self._start(todo, running)
                 if not running:
                     break
-                ready = self._advance(running, summary, bar, scores)
-                if ready and summary.stopped is None:
-                    self._decide(ready, running, summary, bar, scores)
-                elif summary.stopped is not None:
-                    for index, _ in ready:  # in-flight episodes have finished their step
+                ready = self._advance(running)
+                for index, job in self._run.decisions.collect():
+                    self._decided(index, running.pop(index), job, running, ready)
+                if summary.stopped is None:
+                    self._decide(ready, running)
+                else:
+                    for index, _ in ready:  # a stopped run lets its episodes go unrecorded
                         del running[index]
+                bar.show(scores, summary.errors)
         finally:
+            self._run.decisions.close()
+            bar.show(scores, summary.errors, force=True)
             bar.close()
         summary.seconds = time.perf_counter() - start
         return summary
 
-    # -- the loop's three phases -----------------------------------------------------------
+    # -- the loop's phases -------------------------------------------------------------
 
     def _start(self, todo: deque, running: dict[int, _Episode]) -> None:
         for index in self.pool.idle():
@@ -169,18 +182,28 @@ class Evaluator:
         )
         self.pool.submit(index, (episode.task_id, episode.variation), start_episode, spec)
 
-    def _advance(self, running, summary, bar, scores) -> list[tuple[int, _Episode]]:
-        """Collect step results: those that came back, or with ``batch_swift`` all in flight,
-        so that Swift sees every running episode's context in one pass."""
-        finished = self.pool.gather()
-        while self.settings.batch_swift and self.pool.busy():
+    def _wait(self) -> list:
+        """Simulator results that came back (or with ``batch_swift``, all in flight, so
+        that Swift sees every stepping episode's context in one pass); returns early, maybe
+        empty-handed, when a decision finishes."""
+        decisions = self._run.decisions
+        if not self.pool.busy():
+            if decisions.in_flight:
+                decisions.wait()
+            return []
+        finished = self.pool.gather(wake=decisions.wake if decisions.in_flight else None)
+        while finished and self.settings.batch_swift and self.pool.busy():
             finished += self.pool.gather()
+        return finished
+
+    def _advance(self, running: dict[int, _Episode]) -> list[tuple[int, _Episode]]:
+        """Take in the simulator results; return the episodes ready for a decision."""
+        summary = self._run.summary
         ready = []
-        for index, result in finished:
+        for index, result in self._wait():
             episode = running[index]
             if not result.ok:
-                self._finish(episode, summary, bar, scores, error=result.error)
-                del running[index]
+                self._finish(running.pop(index), error=result.error)
                 continue
             view = result.value
             summary.timings["simulator"] += view.simulator_s
@@ -196,8 +219,7 @@ class Evaluator:
                 try:
                     episode.agent.reset(info, view)
                 except Exception:
-                    self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
-                    del running[index]
+                    self._finish(running.pop(index), error=traceback.format_exc(limit=6))
                     continue
             else:
                 episode.steps.append(_step_log(episode, view))
@@ -206,74 +228,77 @@ class Evaluator:
             trial_steps = len(episode.steps) - episode.trial_start
             if not view.done and trial_steps < self.settings.step_limit:
                 ready.append((index, episode))
-                continue
-            try:
-                if self._next_trial(index, episode):
-                    continue
-                self._finish(episode, summary, bar, scores)
-            except BudgetExceeded as err:
-                summary.stopped = str(err)
-                log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
-            except Exception:
-                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
-            del running[index]
+            elif getattr(episode.agent, "retry", None) is None:
+                self._finish(running.pop(index))
+            elif summary.stopped is None:
+                self._run.decisions.submit(index, self._close_trial, episode)
+            else:
+                del running[index]
         return ready
 
-    def _next_trial(self, index: int, episode: _Episode) -> bool:
-        """Close a retrying agent's trial; reload the episode when it asks for another."""
-        retry = getattr(episode.agent, "retry", None)
-        if retry is None:
-            return False
+    def _close_trial(self, episode: _Episode) -> _Closed:
+        """(On a decision thread.) A retrying agent's verdict on the trial that ended."""
         steps = episode.steps[episode.trial_start :]
         score = final_score([s.score for s in steps])
-        again = retry(score)
+        again = episode.agent.retry(score)
         calls, info = (again.llm_calls, dict(again.info)) if again else ((), {})
         episode.trials.append(TrialRecord(score, len(steps), tuple(calls), info))
-        if again is None:
-            return False
-        episode.trial_start, episode.view = len(episode.steps), None
-        self._load(index, episode)
-        return True
+        return _Closed(again)
 
-    def _decide(self, ready, running, summary, bar, scores) -> None:
+    def _decide(self, ready: list[tuple[int, _Episode]], running: dict[int, _Episode]) -> None:
+        """Observe, rank every Swift context in one batch, then hand out the ``act`` calls."""
         contexts = {}
         for index, episode in list(ready):
             try:
                 context = episode.agent.observe(episode.view)
             except Exception:
-                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
-                del running[index]
+                self._finish(running.pop(index), error=traceback.format_exc(limit=6))
                 ready.remove((index, episode))
                 continue
             if context is not None:
                 contexts[index] = context
         start = time.perf_counter()
         candidates = self._propose(contexts)
-        summary.timings["swift"] += time.perf_counter() - start
+        self._run.summary.timings["swift"] += time.perf_counter() - start
         for index, episode in ready:
-            start = time.perf_counter()
-            try:
-                decision = episode.agent.act(episode.view, candidates.get(index))
-            except BudgetExceeded as err:
+            self._run.decisions.submit(index, _timed_act, episode, candidates.get(index))
+
+    def _decided(self, index: int, episode: _Episode, job: Future, running, ready) -> None:
+        """A decision thread came back: step, reload for another trial, or finish."""
+        summary = self._run.summary
+        try:
+            outcome = job.result()
+        except BudgetExceeded as err:
+            if summary.stopped is None:
                 summary.stopped = str(err)
                 log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
-                del running[index]
-                continue
-            except Exception:
-                self._finish(episode, summary, bar, scores, error=traceback.format_exc(limit=6))
-                del running[index]
-                continue
-            summary.timings["agent"] += time.perf_counter() - start
-            episode.decision = decision
-            episode.executed = (
-                ground_go_to(decision.action, episode.view)
-                if self.settings.go_to_as_teleport
-                else decision.action
-            )
-            request = StepRequest(
-                episode.executed, self.settings.resolve_ambiguity, want_valid=self._want_valid
-            )
-            self.pool.submit(index, (episode.task_id, episode.variation), take_step, request)
+            return  # the episode is left unrecorded: a rerun plays it again
+        except Exception:
+            self._finish(episode, error=_format(job.exception()))
+            return
+        if isinstance(outcome, _Closed):
+            if outcome.again is None:
+                self._finish(episode)
+            elif summary.stopped is None:
+                episode.trial_start, episode.view = len(episode.steps), None
+                running[index] = episode
+                self._load(index, episode)
+            return
+        decision, seconds = outcome
+        summary.timings["agent"] += seconds
+        if summary.stopped is not None:
+            return
+        episode.decision = decision
+        episode.executed = (
+            ground_go_to(decision.action, episode.view)
+            if self.settings.go_to_as_teleport
+            else decision.action
+        )
+        request = StepRequest(
+            episode.executed, self.settings.resolve_ambiguity, want_valid=self._want_valid
+        )
+        running[index] = episode
+        self.pool.submit(index, (episode.task_id, episode.variation), take_step, request)
 
     def _propose(self, contexts: dict[int, str]) -> dict[int, list[str]]:
         if not contexts:
@@ -283,7 +308,8 @@ class Evaluator:
         ranked = self.policy.propose(list(contexts.values()), self.settings.swift_candidates)
         return dict(zip(contexts, ranked, strict=True))
 
-    def _finish(self, episode: _Episode, summary, bar, scores, *, error: str | None = None) -> None:
+    def _finish(self, episode: _Episode, *, error: str | None = None) -> None:
+        summary = self._run.summary
         scores_seen = [s.score for s in episode.steps]
         trial_scores = [t.score for t in episode.trials]
         record = EpisodeRecord(
@@ -310,16 +336,32 @@ class Evaluator:
         else:
             summary.finished += 1
             summary.tokens += record.tokens
-            scores.append(record.score)
+            self._run.scores.append(record.score)
         if self.on_episode is not None:
             self.on_episode(record)
-        bar.update(1)
-        bar.set_postfix(
-            mean_score=f"{statistics.mean(scores):.1f}" if scores else "-",
-            tokens=f"{summary.tokens:,}",
-            errors=summary.errors,
-            refresh=False,
-        )
+        self._run.bar.episode_done()
+
+
+@dataclass
+class _RunState:
+    """What one :meth:`Evaluator.run` call accumulates."""
+
+    summary: RunSummary
+    bar: EvalProgress
+    scores: list[int]
+    decisions: Decisions
+
+
+def _timed_act(episode: _Episode, candidates: list[str] | None) -> tuple[Decision, float]:
+    """(On a decision thread.) The agent's decision and the seconds it took."""
+    start = time.perf_counter()
+    decision = episode.agent.act(episode.view, candidates)
+    return decision, time.perf_counter() - start
+
+
+def _format(err: BaseException | None) -> str:
+    """An exception raised on a decision thread, as the loop would have printed it."""
+    return "".join(traceback.format_exception(err, limit=6))
 
 
 def _step_log(episode: _Episode, view: EnvView) -> StepLog:

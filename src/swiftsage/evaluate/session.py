@@ -80,7 +80,8 @@ def evaluate_agent(
                                        save_dir=folder)  # fmt: skip
     options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
     with EnvPool(cfg.env.num_workers, options, max_attempts=cfg.env.max_attempts,
-                 start_timeout_s=cfg.env.start_timeout_s) as pool:  # fmt: skip
+                 start_timeout_s=cfg.env.start_timeout_s,
+                 worlds_per_jvm=cfg.env.worlds_per_jvm) as pool:  # fmt: skip
         episodes = select_episodes(pool, cfg)
         evaluator = Evaluator(
             pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
