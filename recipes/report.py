@@ -7,6 +7,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.records import RunRecords
 from swiftsage.evaluate.report import render_report
 
 
@@ -19,9 +20,9 @@ def report(
 ) -> str:
     """Every run under ``<outputs>/runs`` (or the listed ``recipe.runs``), one column each."""
     source = [Path(r) for r in runs] if runs else Path(cfg.paths.outputs) / "runs"
-    missing = [str(r) for r in runs or () if not (Path(r) / "episodes.jsonl").exists()]
+    missing = [str(r) for r in runs or () if not RunRecords.is_run(Path(r))]
     if missing:
-        raise ConfigError(f"not an evaluation run folder (no episodes.jsonl): {missing}")
+        raise ConfigError(f"not an evaluation run folder (no episodes*.jsonl): {missing}")
     table = render_report(source, eval_name)
     if not table:
         raise ConfigError(f"no finished episodes found under {source}")

@@ -4,6 +4,11 @@ Tests queue :class:`Reply` objects with :meth:`ScriptedLLMServer.script` (status
 as 429 or 500, stalls, any text and token usage); when the queue is empty the server asks
 its ``responder`` (a function of the request body). Every request body is recorded, so a
 test can count requests and inspect what the real client sent.
+
+Concurrency is observed here, not timed: :attr:`in_flight` and :attr:`max_in_flight` count
+requests being answered; :meth:`expect_overlap` holds every request until that many are in
+flight at once (it only returns if the client really overlaps them); :meth:`hold` keeps the
+requests after the first ``passed`` waiting until :meth:`release`.
 """
 
 from __future__ import annotations
@@ -47,7 +52,14 @@ class ScriptedLLMServer:
         self.request_headers: list[dict[str, str]] = []
         self._queue: deque[Reply] = deque()
         self._lock = threading.Lock()
+        self._changed = threading.Condition(self._lock)
         self._closing = threading.Event()
+        self.arrived = 0  # requests received, answered or not
+        self.in_flight = 0
+        self.max_in_flight = 0
+        self._overlap: int | None = None  # hold requests until this many are in flight
+        self.overlapped = threading.Event()
+        self._pass: int | None = None  # requests let through before the rest are held
         self._httpd = ThreadingHTTPServer(("127.0.0.1", 0), self._handler_class())
         self._httpd.daemon_threads = True
         self._thread = threading.Thread(
@@ -69,6 +81,53 @@ class ScriptedLLMServer:
     def count(self) -> int:
         with self._lock:
             return len(self.requests)
+
+    def expect_overlap(self, requests: int) -> None:
+        """Hold each request until ``requests`` are in flight at once (then never again)."""
+        with self._lock:
+            self._overlap = requests
+            self.overlapped.clear()
+
+    def hold(self, passed: int = 0) -> None:
+        """Let ``passed`` more requests through, then hold the rest until :meth:`release`."""
+        with self._lock:
+            self._pass = self.arrived + passed
+
+    def release(self) -> None:
+        with self._changed:
+            self._pass = None
+            self._changed.notify_all()
+
+    def wait_in_flight(self, requests: int, timeout_s: float = 120.0) -> bool:
+        """Wait until ``requests`` are in flight (``False`` if that never happened)."""
+        with self._changed:
+            return self._changed.wait_for(lambda: self.in_flight >= requests, timeout_s)
+
+    def _enter(self) -> int:
+        with self._changed:
+            number, self.arrived = self.arrived, self.arrived + 1
+            self.in_flight += 1
+            self.max_in_flight = max(self.max_in_flight, self.in_flight)
+            self._changed.notify_all()
+            return number
+
+    def _wait_turn(self, number: int) -> None:
+        """Block while an overlap is expected or the gate holds this request (hang guard:
+        the server's closing)."""
+        with self._changed:
+            if self._overlap is not None and self.in_flight >= self._overlap:
+                self._overlap = None
+                self.overlapped.set()
+                self._changed.notify_all()
+            while not self._closing.is_set() and (
+                self._overlap is not None or (self._pass is not None and number >= self._pass)
+            ):
+                self._changed.wait(0.5)
+
+    def _leave(self) -> None:
+        with self._changed:
+            self.in_flight -= 1
+            self._changed.notify_all()
 
     def close(self) -> None:
         self._closing.set()
@@ -103,14 +162,19 @@ class ScriptedLLMServer:
                     return
                 length = int(self.headers.get("Content-Length", 0))
                 body = json.loads(self.rfile.read(length) or b"{}")
-                reply = server._next_reply(body, dict(self.headers.items()))
-                if reply.delay_s:
-                    server._closing.wait(reply.delay_s)
-                if reply.status != 200:
-                    error = {"message": f"scripted status {reply.status}", "type": "scripted"}
-                    self._send(reply.status, {"error": error}, reply.headers)
-                    return
-                self._send(200, _completion(body, reply), reply.headers)
+                number = server._enter()
+                try:
+                    server._wait_turn(number)
+                    reply = server._next_reply(body, dict(self.headers.items()))
+                    if reply.delay_s:
+                        server._closing.wait(reply.delay_s)
+                    if reply.status != 200:
+                        error = {"message": f"scripted status {reply.status}", "type": "scripted"}
+                        self._send(reply.status, {"error": error}, reply.headers)
+                        return
+                    self._send(200, _completion(body, reply), reply.headers)
+                finally:
+                    server._leave()
 
             def _send(self, status: int, payload: dict, headers: dict | None = None) -> None:
                 data = json.dumps(payload).encode()

@@ -14,3 +14,5 @@ batch_swift: null          # wait for all running episodes' steps: one Swift pas
                            # false: one pass for the steps that came back; null: wait on a
                            # GPU only (on a CPU, overlapping Swift with the simulators wins)
 swift_candidates: 5
+shard: null                # I/N: this process plays every N-th episode from the I-th
+                           # (0-based) into its own records file of the same run folder

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import importlib
 import logging
+import threading
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -73,9 +74,15 @@ class SentenceReranker:
         self.batch_size = batch_size
         self.cache_size = cache_size
         self._cache: dict[str, np.ndarray] = {}
+        self._lock = threading.Lock()  # one reranker serves every episode in flight
 
     def embed(self, texts: Sequence[str]) -> np.ndarray:
-        """Unit-length embeddings, one row per text."""
+        """Unit-length embeddings, one row per text (one caller at a time: the cache and
+        the model are shared)."""
+        with self._lock:
+            return self._embed(texts)
+
+    def _embed(self, texts: Sequence[str]) -> np.ndarray:
         missing = list(dict.fromkeys(t for t in texts if t not in self._cache))
         if missing:
             if len(self._cache) + len(missing) > self.cache_size:

@@ -91,6 +91,7 @@ class EvalConfig:
     batch_swift: bool | None = None  # wait to batch all episodes; null: when Swift is on a GPU
     swift_candidates: int = 5
     plot: bool = True
+    shard: str | None = None  # "I/N": play every N-th episode from the I-th (0-based); null: all
 
 
 @dataclass

@@ -1,8 +1,9 @@
-"""Evaluation records: one JSON line per finished (or failed) episode in ``episodes.jsonl``."""
+"""Evaluation records: one JSON line per finished (or failed) episode in ``episodes.jsonl``
+(``episodes.shard-I-of-N.jsonl`` for each shard of a sharded run)."""
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -125,8 +126,47 @@ class EpisodeLog:
 
     def finished(self) -> dict[EpisodeKey, EpisodeRecord]:
         """The finished episode of each key (the first one, should a key repeat)."""
-        done: dict[EpisodeKey, EpisodeRecord] = {}
-        for record in self:
-            if record.status == "finished":
-                done.setdefault(record.key, record)
-        return done
+        return _finished(self)
+
+
+class RunRecords:
+    """Every records file of a run folder (one per shard), read as one log.
+
+    The files are only read (a torn last line, from a shard still writing or killed, is
+    skipped), so this is safe beside running shards.
+    """
+
+    PATTERN = "episodes*.jsonl"
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = Path(folder)
+
+    @classmethod
+    def is_run(cls, folder: Path) -> bool:
+        return any(Path(folder).glob(cls.PATTERN))
+
+    @property
+    def paths(self) -> list[Path]:
+        return sorted(self.folder.glob(self.PATTERN))
+
+    def __iter__(self) -> Iterator[EpisodeRecord]:
+        for path in self.paths:
+            yield from map(EpisodeRecord.from_dict, jsonl.read_lines(path))
+
+    def finished(self) -> dict[EpisodeKey, EpisodeRecord]:
+        """The finished episode of each key, whichever shard played it."""
+        return _finished(self)
+
+    def outcomes(self) -> list[EpisodeRecord]:
+        """Each key's finished record, or else its latest error (what results count)."""
+        done = self.finished()
+        failed = {r.key: r for r in self if r.status == "error" and r.key not in done}
+        return [*done.values(), *failed.values()]
+
+
+def _finished(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, EpisodeRecord]:
+    done: dict[EpisodeKey, EpisodeRecord] = {}
+    for record in records:
+        if record.status == "finished":
+            done.setdefault(record.key, record)
+    return done

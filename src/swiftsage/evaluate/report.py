@@ -7,7 +7,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.records import RunRecords
 from swiftsage.evaluate.results import Results, side_by_side, summarize
 
 
@@ -15,13 +15,13 @@ def load_run(folder: Path) -> tuple[str, Results]:
     """``(label, results)`` of the run in ``folder`` (``agent@hash``)."""
     config = OmegaConf.load(folder / "config.yaml")
     agent = config.agent.name
-    records = list(EpisodeLog(folder / "episodes.jsonl").finished().values())
+    records = list(RunRecords(folder).finished().values())
     return f"{agent}@{folder.name[:6]}", summarize(records, agent, config.agent.paper_row)
 
 
 def find_runs(root: Path, eval_name: str | None = None) -> list[Path]:
     """Run folders under ``root`` (``<agent>/<hash>``), optionally of one ``eval`` option."""
-    folders = sorted(p.parent for p in root.glob("*/*/episodes.jsonl"))
+    folders = sorted({p.parent for p in root.glob(f"*/*/{RunRecords.PATTERN}")})
     if eval_name is None:
         return folders
     return [f for f in folders if OmegaConf.load(f / "config.yaml").eval.name == eval_name]

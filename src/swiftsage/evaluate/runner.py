@@ -7,7 +7,7 @@ import logging
 import time
 import traceback
 from collections import deque
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from concurrent.futures import Future
 from dataclasses import dataclass, field
 from typing import Protocol
@@ -26,6 +26,7 @@ from swiftsage.evaluate.episode import (
 )
 from swiftsage.evaluate.progress import EvalProgress
 from swiftsage.evaluate.records import (
+    EpisodeKey,
     EpisodeLog,
     EpisodeRecord,
     StepLog,
@@ -114,6 +115,7 @@ class Evaluator:
         policy: Proposer | None = None,
         on_episode: Callable[[EpisodeRecord], None] | None = None,
         progress: bool = True,
+        done: Mapping[EpisodeKey, EpisodeRecord] | None = None,
     ) -> None:
         self.pool = pool
         self.make_agent = make_agent
@@ -124,6 +126,7 @@ class Evaluator:
         self.policy = policy
         self.on_episode = on_episode
         self.progress = progress
+        self._done = done  # finished episodes known elsewhere (other shards); else the log's
         probe = make_agent()
         self._want_valid = probe.needs_valid_actions
         self._want_gold = probe.needs_gold_path
@@ -131,7 +134,7 @@ class Evaluator:
     def run(self, episodes: Sequence[tuple[str, int]]) -> RunSummary:
         summary = RunSummary(planned=len(episodes))
         start = time.perf_counter()
-        done = self.log.finished()
+        done = self.log.finished() if self._done is None else self._done
         todo = deque(e for e in episodes if (*e, self.agent_name, self.config_hash) not in done)
         summary.skipped = summary.planned - len(todo)
         scores = [done[k].score for k in done if k[2:] == (self.agent_name, self.config_hash)]

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,9 +15,10 @@ from swiftsage.data.collect import describe_task
 from swiftsage.env import EnvPool, JvmOptions
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.plots import plot_trajectories
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
+from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, RunRecords
 from swiftsage.evaluate.results import Results, results_csv, results_markdown, summarize
 from swiftsage.evaluate.runner import EvalSettings, Evaluator, Proposer, RunSummary
+from swiftsage.evaluate.shards import Shard, shard_lock
 from swiftsage.evaluate.tracking import WandbTracker
 from swiftsage.hashing import config_hash
 from swiftsage.llm.credentials import redact_secrets
@@ -70,14 +72,51 @@ def evaluate_agent(
     identity: dict,
     policy: Proposer | None = None,
 ) -> EvalRun:
-    """Play every selected episode not yet in the run's ``episodes.jsonl``; then report."""
+    """Play every selected episode of this ``eval.shard`` not yet in the run folder's
+    records (any shard's); then results and plots over every shard's records."""
+    shard = Shard.parse(cfg.eval.shard)
+    if cfg.env.worlds_per_jvm < 1:
+        raise ConfigError(f"env.worlds_per_jvm must be ≥ 1, got {cfg.env.worlds_per_jvm}")
     folder, digest = run_folder(cfg, identity)
     folder.mkdir(parents=True, exist_ok=True)
+    records_path = folder / shard.log_name
     config = redact_secrets(cfg)
-    (folder / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
-    episode_log = EpisodeLog(folder / "episodes.jsonl")
-    tracker = WandbTracker.from_config(cfg, name=f"{cfg.agent.name}-{digest}", config=config,
-                                       save_dir=folder)  # fmt: skip
+    with shard_lock(records_path, shard):
+        (folder / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
+        name = f"{cfg.agent.name}-{digest}{shard.tag}"
+        tracker = WandbTracker.from_config(cfg, name=name, config=config, save_dir=folder)
+        summary, episodes = _play(cfg, make_agent, policy, digest, records_path, shard, tracker)
+    run = RunRecords(folder)
+    wanted = {(*e, cfg.agent.name, digest) for e in episodes}
+    outcomes = [r for r in run.outcomes() if r.key in wanted]
+    records = [r for r in outcomes if r.status == "finished"]
+    results = summarize(outcomes, cfg.agent.name, cfg.agent.paper_row)
+    table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
+    _write(folder / "results.md", table)
+    _write(folder / "results.csv", results_csv(results))
+    plot = None
+    if cfg.eval.plot and records:
+        runs = {cfg.agent.name: records}
+        oracle = _oracle_records(cfg, wanted)
+        if oracle and cfg.agent.name != "oracle":
+            runs["oracle"] = oracle
+        plot = plot_trajectories(runs, folder / "trajectories.png")
+    if tracker is not None:
+        tracker.finish(results, records, plot, records_path)
+    return EvalRun(folder, summary, results, table, plot)
+
+
+def _play(
+    cfg: DictConfig,
+    make_agent: Callable[[], Agent],
+    policy: Proposer | None,
+    digest: str,
+    records_path: Path,
+    shard: Shard,
+    tracker: WandbTracker | None,
+) -> tuple[RunSummary, list[tuple[str, int]]]:
+    """Play the shard's unfinished episodes; return the summary and the whole selection."""
+    episode_log = EpisodeLog(records_path)
     options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
     with EnvPool(cfg.env.num_workers, options, max_attempts=cfg.env.max_attempts,
                  start_timeout_s=cfg.env.start_timeout_s,
@@ -87,34 +126,27 @@ def evaluate_agent(
             pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
             episode_log=episode_log, settings=settings_from(cfg, policy), policy=policy,
             on_episode=tracker.on_episode if tracker else None, progress=cfg.progress,
+            done=RunRecords(records_path.parent).finished(),
         )  # fmt: skip
-        summary = evaluator.run(episodes)
-    wanted = {(*e, cfg.agent.name, digest) for e in episodes}
-    records = [r for r in episode_log.finished().values() if r.key in wanted]
-    failed = [r for r in episode_log if r.status == "error" and r.key in wanted
-              and r.key not in {f.key for f in records}]  # fmt: skip
-    results = summarize([*records, *failed], cfg.agent.name, cfg.agent.paper_row)
-    table = results_markdown(results, step_limit=cfg.eval.step_limit, paper_row=cfg.agent.paper_row)
-    (folder / "results.md").write_text(table)
-    (folder / "results.csv").write_text(results_csv(results))
-    plot = None
-    if cfg.eval.plot and records:
-        runs = {cfg.agent.name: records}
-        oracle = _oracle_records(cfg, wanted)
-        if oracle and cfg.agent.name != "oracle":
-            runs["oracle"] = oracle
-        plot = plot_trajectories(runs, folder / "trajectories.png")
-    if tracker is not None:
-        tracker.finish(results, records, plot, episode_log.path)
-    return EvalRun(folder, summary, results, table, plot)
+        summary = evaluator.run(shard.select(episodes))
+    return summary, episodes
+
+
+def _write(path: Path, text: str) -> None:
+    """Replace ``path`` in one step (shards finishing together each rewrite it whole)."""
+    partial = path.with_name(f".{path.name}.{os.getpid()}")
+    partial.write_text(text)
+    partial.replace(path)
 
 
 def _oracle_records(cfg: DictConfig, wanted: set) -> list[EpisodeRecord]:
     """Oracle episodes of the same variations from earlier runs, for the plot."""
     episodes = {key[:2] for key in wanted}
     found = []
-    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob("*/episodes.jsonl")):
+    for folder in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob("*/")):
         found += [
-            r for r in EpisodeLog(path).finished().values() if (r.task_id, r.variation) in episodes
+            r
+            for r in RunRecords(folder).finished().values()
+            if (r.task_id, r.variation) in episodes
         ]
     return found

@@ -1,7 +1,8 @@
 """The LLM backend: ``litellm.completion`` behind our cache, retries and budget.
 
 This module is the single retry owner: litellm's ``num_retries`` and the provider SDK's
-``max_retries`` are both set to 0, so one scripted 429 is exactly one extra request.
+``max_retries`` are both set to 0, so one scripted 429 is exactly one extra request. Every
+request (retries included) passes the config's client-side rate limits first.
 litellm (4–6 s to import) is imported on the first call, never at import time.
 """
 
@@ -19,11 +20,13 @@ from typing import Any
 from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.errors import ConfigError
+from swiftsage.llm.activity import ACTIVITY
 from swiftsage.llm.budget import Budget
 from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
-from swiftsage.llm.config import RetryConfig
+from swiftsage.llm.config import RateLimitConfig, RetryConfig
 from swiftsage.llm.credentials import read_api_key
 from swiftsage.llm.errors import LLMError, LLMTimeout
+from swiftsage.llm.limits import RateLimiter
 from swiftsage.llm.records import CallRecord, Completion
 
 log = logging.getLogger(__name__)
@@ -32,6 +35,7 @@ Message = Mapping[str, str]
 _RETRYABLE_STATUS = frozenset({408, 409, 429})
 # local servers accept any key, but the OpenAI SDK refuses to send a request without one
 _PLACEHOLDER_KEY = "not-needed"
+_TOKENS_PER_MESSAGE = 4  # a chat format's per-message overhead, at most (OpenAI's is 3-4)
 
 
 @functools.cache
@@ -65,6 +69,13 @@ def _retryable(err: Exception) -> bool:
     return status is not None and (status in _RETRYABLE_STATUS or status >= 500)
 
 
+def token_bound(messages: Sequence[Message], max_tokens: int) -> int:
+    """An upper bound on a call's tokens without a tokenizer: a token per prompt character
+    (tokens are never shorter than one), the chat format's overhead and ``max_tokens``."""
+    chars = sum(len(str(m.get("content") or "")) for m in messages)
+    return chars + _TOKENS_PER_MESSAGE * len(messages) + max_tokens
+
+
 def _retry_after(err: Exception) -> float | None:
     """The server's ``Retry-After`` (seconds), when it sent one."""
     headers = getattr(err, "litellm_response_headers", None) or {}
@@ -79,7 +90,8 @@ class LLM:
 
     ``params`` override the configured ones for one call (``temperature``, ``max_tokens``
     and any other ``litellm.completion`` argument). At temperature 0 a ``cache`` replays
-    identical calls; a ``budget`` refuses live calls once it is spent. Thread-safe.
+    identical calls; a ``budget`` refuses live calls once it is spent; ``rate_limit`` keeps
+    requests under the provider's limits. Thread-safe: one object serves every episode.
     """
 
     def __init__(
@@ -93,6 +105,7 @@ class LLM:
         timeout_s: float = 120.0,
         params: Mapping[str, Any] | None = None,
         retry: RetryConfig | None = None,
+        rate_limit: RateLimitConfig | None = None,
         cache: ResponseCache | None = None,
         budget: Budget | None = None,
     ) -> None:
@@ -101,12 +114,17 @@ class LLM:
                 f"llm: max_tokens ({max_tokens}) must be ≥ 1, timeout_s ({timeout_s}) > 0 "
                 f"and temperature ({temperature}) ≥ 0"
             )
+        rate_limit = rate_limit or RateLimitConfig()
+        bad = {k: v for k, v in vars(rate_limit).items() if v is not None and v < 1}
+        if bad:
+            raise ConfigError(f"llm.rate_limit: {bad} must be ≥ 1 (or null: no limit)")
         self.model = model
         self.api_base = api_base
         self._api_key = api_key or (_PLACEHOLDER_KEY if api_base else None)
         self.params = {"temperature": temperature, "max_tokens": max_tokens, **(params or {})}
         self.timeout_s = timeout_s
         self.retry = retry or RetryConfig()
+        self.limiter = RateLimiter(rate_limit)
         self.cache = cache
         self.budget = budget
 
@@ -138,6 +156,7 @@ class LLM:
             if isinstance(cfg.params, DictConfig)
             else dict(cfg.params),
             retry=RetryConfig(**cfg.retry),
+            rate_limit=RateLimitConfig(**cfg.rate_limit),
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
             budget=budget,
         )
@@ -165,23 +184,32 @@ class LLM:
                     attempts=0,
                 )
                 return Completion(hit.text, record)
+        bound = token_bound(messages, int(params.get("max_tokens") or self.params["max_tokens"]))
+        reservation = None
         if self.budget is not None:
-            self.budget.check()
-        start = time.perf_counter()
-        response, attempts = self._call_with_retries(messages, params)
+            reservation = self.budget.admit(bound, self._price_bound(messages, params))
+        record = None
+        ACTIVITY.started()
+        try:
+            start = time.perf_counter()
+            response, attempts = self._call_with_retries(messages, params, bound)
+            usage = getattr(response, "usage", None)
+            record = CallRecord(
+                self.model,
+                int(getattr(usage, "prompt_tokens", 0) or 0),
+                int(getattr(usage, "completion_tokens", 0) or 0),
+                time.perf_counter() - start,
+                self._cost(response),
+                cached=False,
+                attempts=attempts,
+            )
+        finally:
+            ACTIVITY.finished(record)
+            if reservation is not None:
+                self.budget.settle(reservation, record)
         if not response.choices:
             raise LLMError(f"{self.model} answered with no choices")
         text = response.choices[0].message.content or ""
-        usage = getattr(response, "usage", None)
-        record = CallRecord(
-            self.model,
-            int(getattr(usage, "prompt_tokens", 0) or 0),
-            int(getattr(usage, "completion_tokens", 0) or 0),
-            time.perf_counter() - start,
-            self._cost(response),
-            cached=False,
-            attempts=attempts,
-        )
         log.debug(
             "llm %s: %d+%d tokens in %.2fs (%d attempts)",
             self.model,
@@ -190,8 +218,6 @@ class LLM:
             record.latency_s,
             attempts,
         )
-        if self.budget is not None:
-            self.budget.charge(record)
         if key is not None:
             stored = CachedResponse(
                 text, record.prompt_tokens, record.completion_tokens, record.cost_usd
@@ -199,10 +225,13 @@ class LLM:
             self.cache.put(key, self.model, stored)
         return Completion(text, record)
 
-    def _call_with_retries(self, messages: list[dict], params: dict[str, Any]) -> tuple[Any, int]:
+    def _call_with_retries(
+        self, messages: list[dict], params: dict[str, Any], bound: int
+    ) -> tuple[Any, int]:
         litellm = load_litellm()
         attempts = self.retry.max_retries + 1
         for attempt in range(1, attempts + 1):
+            sent = self.limiter.acquire(bound)
             try:
                 response = litellm.completion(
                     model=self.model,
@@ -214,8 +243,8 @@ class LLM:
                     max_retries=0,
                     **params,
                 )
-                return response, attempt
             except Exception as err:
+                self.limiter.release(sent, None)
                 if not _retryable(err) or attempt == attempts:
                     raise self._failure(err, attempt) from err
                 delay = self._delay(attempt, err)
@@ -227,7 +256,14 @@ class LLM:
                     attempts,
                     delay,
                 )
-                time.sleep(delay)
+                if _retry_after(err) is not None:
+                    self.limiter.pause(delay)  # every caller (this one too) holds off
+                else:
+                    time.sleep(delay)
+                continue
+            self.limiter.release(sent, getattr(response.usage, "total_tokens", None)
+                                 if getattr(response, "usage", None) else None)  # fmt: skip
+            return response, attempt
         raise AssertionError("unreachable")
 
     def _delay(self, attempt: int, err: Exception) -> float:
@@ -254,6 +290,18 @@ class LLM:
             f"{self.model}{where} failed after {attempt} attempt(s)"
             f"{f' with status {status}' if status else ''}: {detail}"
         )
+
+    def _price_bound(self, messages: list[dict], params: dict[str, Any]) -> float:
+        """An upper bound on the call's price (0 for unpriced models: nothing to count)."""
+        prompt = token_bound(messages, 0)
+        completion = int(params.get("max_tokens") or self.params["max_tokens"])
+        try:
+            costs = load_litellm().cost_per_token(
+                model=self.model, prompt_tokens=prompt, completion_tokens=completion
+            )
+        except Exception:
+            return 0.0
+        return float(sum(costs))
 
     def _cost(self, response: Any) -> float | None:
         """litellm's price of the call; ``None`` for models absent from its price map."""

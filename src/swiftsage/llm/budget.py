@@ -35,13 +35,24 @@ class Spend:
     unpriced_calls: int = 0  # calls whose model has no price: not counted in ``usd``
 
 
+@dataclass
+class Reservation:
+    """An admitted call's upper bound on what it may spend, held until it settles."""
+
+    tokens: int
+    usd: float
+
+
 class Budget:
     """Refuses a live call once ``max_tokens`` or ``max_usd`` has been reached.
 
     The call that crosses a limit completes (its tokens are already paid for); the next one
-    raises :class:`BudgetExceeded`, so each worker overshoots by at most one call. With a
-    ``ledger`` file the spending is shared by every process that opens the same file (the
-    workers of one run) and survives a restart, so a resumed run keeps counting.
+    raises :class:`BudgetExceeded`. With many calls in flight, :meth:`admit` lets a call
+    start only while what is spent plus the upper bounds of the calls in flight stays under
+    the limits (else it waits for one of them), so a process still overshoots by at most
+    one call. With a ``ledger`` file the spending is shared by every process that opens the
+    same file (the workers of one run) and survives a restart, so a resumed run keeps
+    counting; each process then overshoots by at most one call.
     """
 
     def __init__(
@@ -55,6 +66,8 @@ class Budget:
         self._db = SharedSqlite(Path(ledger), _SCHEMA) if ledger is not None else None
         self._spend = Spend()
         self._lock = threading.Lock()
+        self._settled = threading.Condition()
+        self._held = Reservation(0, 0.0)  # the reservations of the calls in flight
         self._warned_unpriced = False
 
     @property
@@ -69,7 +82,40 @@ class Budget:
 
     def check(self) -> None:
         """Raise :class:`BudgetExceeded` when a limit has been reached."""
-        spent = self.spent
+        self._check(self.spent)
+
+    def admit(self, tokens: int, usd: float) -> Reservation:
+        """Let a call that spends at most ``tokens`` and ``usd`` start, or raise
+        :class:`BudgetExceeded`; waits while the calls in flight might reach a limit."""
+        with self._settled:
+            while True:
+                spent = self.spent
+                self._check(spent)
+                if not self._may_reach(spent):
+                    break
+                self._settled.wait()
+            held = self._held
+            self._held = Reservation(held.tokens + tokens, held.usd + usd)
+            return Reservation(tokens, usd)
+
+    def settle(self, reservation: Reservation, record: CallRecord | None) -> None:
+        """An admitted call ended: charge its ``record`` (``None``: it spent nothing)."""
+        if record is not None:
+            self.charge(record)
+        with self._settled:
+            held = self._held
+            self._held = Reservation(held.tokens - reservation.tokens,
+                                     held.usd - reservation.usd)  # fmt: skip
+            self._settled.notify_all()
+
+    def _may_reach(self, spent: Spend) -> bool:
+        """Whether the calls in flight, at their bounds, might take ``spent`` to a limit."""
+        held = self._held
+        tokens = self.max_tokens is not None and spent.tokens + held.tokens >= self.max_tokens
+        usd = self.max_usd is not None and held.usd > 0 and spent.usd + held.usd >= self.max_usd
+        return tokens or usd
+
+    def _check(self, spent: Spend) -> None:
         reached = []
         if self.max_tokens is not None and spent.tokens >= self.max_tokens:
             reached.append(f"{spent.tokens:,} tokens of llm.budget.max_tokens={self.max_tokens:,}")

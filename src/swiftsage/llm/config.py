@@ -18,6 +18,16 @@ class RetryConfig:
 
 
 @dataclass
+class RateLimitConfig:
+    """Client-side limits (null: none), kept below the provider's so that many episodes in
+    flight do not turn into storms of 429s; a ``Retry-After`` pauses every caller."""
+
+    max_in_flight: int | None = None  # requests at once
+    requests_per_min: int | None = None
+    tokens_per_min: int | None = None  # prompt + completion, counted at max_tokens when sent
+
+
+@dataclass
 class BudgetConfig:
     """Stop the run once live (uncached) calls have spent this much; null: no limit."""
 
@@ -38,6 +48,7 @@ class LLMConfig:
     timeout_s: float = 120.0
     params: dict[str, Any] = field(default_factory=dict)  # extra litellm.completion arguments
     retry: RetryConfig = field(default_factory=RetryConfig)
+    rate_limit: RateLimitConfig = field(default_factory=RateLimitConfig)
     cache: bool = True  # replay identical temperature-0 calls from the on-disk cache
     cache_dir: str = "${paths.artifacts}/llm_cache"
     budget: BudgetConfig = field(default_factory=BudgetConfig)
