@@ -63,7 +63,10 @@ class Decisions:
         return finished
 
     def close(self) -> None:
-        """Wait for the jobs still running (their LLM calls cannot be cancelled)."""
-        self._executor.shutdown(wait=True)
-        os.close(self._read)
-        os.close(self._write)
+        """Let go of the threads. After a normal run none is busy; after an interrupt the
+        calls still running are abandoned (nothing of theirs would be recorded), and the
+        pipe stays open for them to write to."""
+        self._executor.shutdown(wait=False, cancel_futures=True)
+        if self.in_flight == 0:
+            os.close(self._read)
+            os.close(self._write)

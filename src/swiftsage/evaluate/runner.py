@@ -150,7 +150,7 @@ class Evaluator:
                     break
                 ready = self._advance(running)
                 for index, job in self._run.decisions.collect():
-                    self._decided(index, running.pop(index), job, running, ready)
+                    self._decided(index, running.pop(index), job, running)
                 if summary.stopped is None:
                     self._decide(ready, running)
                 else:
@@ -266,7 +266,7 @@ class Evaluator:
         for index, episode in ready:
             self._run.decisions.submit(index, _timed_act, episode, candidates.get(index))
 
-    def _decided(self, index: int, episode: _Episode, job: Future, running, ready) -> None:
+    def _decided(self, index: int, episode: _Episode, job: Future, running: dict) -> None:
         """A decision thread came back: step, reload for another trial, or finish."""
         summary = self._run.summary
         try:
