@@ -2,7 +2,8 @@
 episodes in flight against the scripted local server answering after a fixed latency.
 
     python benchmarks/llm_concurrency.py [--latency 1.0] [--episodes-per-task 8] [--steps 10]
-                                         [--in-flight 1 2 4 8] [--local-model]
+                                         [--in-flight 1 2 4 8] [--agents react swiftsage]
+                                         [--local-model] [--no-memory]
 
 Every setting plays the same episodes three times in one JVM: to warm it up, with the
 server answering at once, and after ``--latency`` seconds. Effective concurrency = calls x
@@ -102,7 +103,7 @@ def concurrency(base: list[str], args: argparse.Namespace) -> None:
     print("| agent | in flight | calls | steps | wall, no latency | wall | effective "
           "concurrency | / in flight | projected test10 |")  # fmt: skip
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for agent in ("react", "swiftsage"):
+    for agent in args.agents:
         with ScriptedLLMServer() as server, tempfile.TemporaryDirectory() as tmp:
             cfg = compose_run(base, agent, server)
             parts = agent_factory(cfg)
@@ -191,10 +192,12 @@ def main() -> None:
     parser.add_argument("--episodes-per-task", type=int, default=8)
     parser.add_argument("--steps", type=int, default=10)
     parser.add_argument("--in-flight", type=int, nargs="+", default=[1, 2, 4, 8])
+    parser.add_argument("--agents", nargs="+", default=["react", "swiftsage"])
     parser.add_argument("--paper-steps", type=int, default=100)
     parser.add_argument("--hosted-latency", type=float, default=5.0)
     parser.add_argument("--memory-steps", type=int, default=30)
     parser.add_argument("--local-model", action="store_true")
+    parser.add_argument("--no-memory", action="store_true")
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVM needs the other core
     register_schemas()
@@ -210,7 +213,8 @@ def main() -> None:
     prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
     train_swift(cfg, Path(tempfile.mkdtemp()))
     concurrency(base, args)
-    memory(args)
+    if not args.no_memory:
+        memory(args)
     if args.local_model:
         local_model(args)
 
