@@ -165,8 +165,8 @@ def memory(args: argparse.Namespace) -> None:
         print(f"  {worlds} world(s): {rss:.0f} MiB resident{extra}")
 
 
-def local_model(args: argparse.Namespace) -> None:
-    """Wall time of 1 and of 4 concurrent calls to the in-process SmolLM2."""
+def local_model() -> None:
+    """Wall time of 4 calls to the in-process SmolLM2, one by one and all at once."""
     from swiftsage.llm import LLM
 
     with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
@@ -176,14 +176,16 @@ def local_model(args: argparse.Namespace) -> None:
     prompts = [[{"role": "user", "content": f"Name a room of a house ({i})."}] for i in range(4)]
     llm.complete(prompts[0])  # loads the model
     start = time.perf_counter()
-    llm.complete(prompts[0])
-    one = time.perf_counter() - start
+    for prompt in prompts:
+        llm.complete(prompt)
+    one_by_one = time.perf_counter() - start
     start = time.perf_counter()
-    with ThreadPoolExecutor(4) as pool:
+    with ThreadPoolExecutor(len(prompts)) as pool:
         list(pool.map(llm.complete, prompts))
-    four = time.perf_counter() - start
-    print(f"\nlocal SmolLM2 (CPU, serialised): 1 call {one:.2f} s; 4 concurrent calls "
-          f"{four:.2f} s = {four / one:.2f}x one call")  # fmt: skip
+    together = time.perf_counter() - start
+    print(f"\nlocal SmolLM2 (CPU, serialised): {len(prompts)} calls one by one "
+          f"{one_by_one:.2f} s, the same {len(prompts)} calls at once {together:.2f} s "
+          f"({together / one_by_one:.2f}x)")  # fmt: skip
 
 
 def main() -> None:
@@ -216,7 +218,7 @@ def main() -> None:
     if not args.no_memory:
         memory(args)
     if args.local_model:
-        local_model(args)
+        local_model()
 
 
 if __name__ == "__main__":
