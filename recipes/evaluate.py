@@ -9,11 +9,13 @@ from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.factory import agent_factory
 from swiftsage.evaluate.session import EvalRun, evaluate_agent
+from swiftsage.evaluate.shards import Shard
 from swiftsage.evaluate.sweep import RUN_POINTER
 from swiftsage.llm.credentials import redact_secrets
 
-# how results are computed and described, not how episodes are played
-PRESENTATION_KEYS = ("source", "notes", "scoring", "metrics")
+# how results are computed and described, or which share of the run a process plays (every
+# shard of a run shares its folder), not how episodes are played
+NOT_IDENTITY_KEYS = ("source", "notes", "scoring", "metrics", "shard")
 # protocol keys that leave a run's identity unchanged at these values (runs made before
 # the keys existed keep their folder)
 NEUTRAL_VALUES = {"episodes": {}, "step_limits": {}, "limit_moves": True}
@@ -25,7 +27,7 @@ def eval_identity(eval_cfg: DictConfig) -> dict:
     return {
         key: value
         for key, value in settings.items()
-        if key not in PRESENTATION_KEYS
+        if key not in NOT_IDENTITY_KEYS
         and not (key in NEUTRAL_VALUES and value == NEUTRAL_VALUES[key])
     }
 
@@ -43,13 +45,15 @@ def run_identity(cfg: DictConfig) -> dict:
             "data": OmegaConf.to_container(cfg.data, resolve=True, enum_to_str=True),
         }
     if cfg.agent.uses_llm:
-        identity["llm"] = redact_secrets(cfg.llm)
+        # how calls are paced does not change what is played
+        identity["llm"] = {k: v for k, v in redact_secrets(cfg.llm).items() if k != "rate_limit"}
         identity["prompt"] = OmegaConf.to_container(cfg.prompt, resolve=True)
     return identity
 
 
 def evaluate(cfg: DictConfig, output_dir: Path) -> EvalRun:
     """Evaluate ``cfg.agent`` on ``cfg.eval``; rerunning the command resumes the run."""
+    Shard.parse(cfg.eval.shard)  # a bad spec fails before any model loads
     make_agent, policy = agent_factory(cfg)
     run = evaluate_agent(cfg, make_agent, identity=run_identity(cfg), policy=policy)
     output_dir.mkdir(parents=True, exist_ok=True)

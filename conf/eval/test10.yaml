@@ -29,3 +29,5 @@ metrics:                   # the bootstrap behind every confidence interval
   samples: 1000
   confidence: 0.95
   seed: 0
+shard: null                # I/N: this process plays every N-th episode from the I-th
+                           # (0-based) into its own records file of the same run folder

@@ -37,8 +37,9 @@ class EpisodeInfo:
 class Decision:
     """An agent's action, which module chose it, and the LLM calls that went into it.
 
-    ``end_episode`` (a reason) ends the episode instead of stepping: ``action`` is then not
-    executed, and the calls and info are recorded on the trial or episode.
+    ``end_episode`` (a reason) ends the episode (or the trial) instead of stepping:
+    ``action`` is not executed, the reason is recorded, and the LLM calls are kept with
+    the trial's calls or, for an agent playing one trial, as the episode's ``end_calls``.
     """
 
     action: str

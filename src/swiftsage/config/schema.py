@@ -38,6 +38,7 @@ class EnvConfig:
     """The simulator workers and the episode settings used for evaluation."""
 
     num_workers: int = 2
+    worlds_per_jvm: int = 1  # evaluation: simulated worlds (episodes in flight) per JVM
     java_opts: list[str] = field(default_factory=lambda: list(JAVA_OPTS))
     quiet: bool = True
     deterministic: bool = True
@@ -142,6 +143,7 @@ class EvalConfig:
     notes: str = ""
     scoring: ScoringConfig = field(default_factory=ScoringConfig)
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
+    shard: str | None = None  # "I/N": play every N-th episode from the I-th (0-based); null: all
 
 
 class SwitchPolicy(StrEnum):

@@ -1,4 +1,5 @@
-"""Evaluation records: one JSON line per finished (or failed) episode in ``episodes.jsonl``."""
+"""Evaluation records: one JSON line per finished (or failed) episode in ``episodes.jsonl``
+(``episodes.shard-I-of-N.jsonl`` for each shard of a sharded run)."""
 
 from __future__ import annotations
 
@@ -88,6 +89,7 @@ class EpisodeRecord:
     # steps in order; ``score`` is the best trial's, the paper's Reflexion convention)
     trials: tuple[TrialRecord, ...] = ()
     end_reason: str | None = None  # the agent's own reason for ending the episode, if any
+    end_calls: tuple[dict[str, Any], ...] = ()  # the LLM calls of the decision that ended it
 
     @property
     def key(self) -> EpisodeKey:
@@ -95,7 +97,8 @@ class EpisodeRecord:
 
     @property
     def tokens(self) -> int:
-        return sum(step.tokens for step in self.steps) + sum(t.tokens for t in self.trials)
+        steps = sum(step.tokens for step in self.steps)
+        return steps + sum(t.tokens for t in self.trials) + call_tokens(self.end_calls)
 
     @property
     def reported_steps(self) -> tuple[StepLog, ...]:
@@ -113,6 +116,8 @@ class EpisodeRecord:
             del data["trials"]
         if self.end_reason is None:
             del data["end_reason"]
+        if not self.end_calls:
+            del data["end_calls"]
         return data
 
     @classmethod
@@ -122,7 +127,8 @@ class EpisodeRecord:
             TrialRecord(**{**t, "llm_calls": tuple(t.get("llm_calls", ()))})
             for t in data.get("trials", ())
         )
-        return cls(**{**data, "steps": steps, "trials": trials})
+        end_calls = tuple(data.get("end_calls", ()))
+        return cls(**{**data, "steps": steps, "trials": trials, "end_calls": end_calls})
 
 
 class EpisodeLog:
@@ -151,6 +157,41 @@ RECORDS_FILE = "episodes.jsonl"
 CONFIG_FILE = "config.yaml"  # the resolved config (secrets removed) beside the records
 
 
+class RunRecords:
+    """Every records file of a run folder (one per shard), read as one log.
+
+    The files are only read (a torn last line, from a shard still writing or killed, is
+    skipped), so this is safe beside running shards.
+    """
+
+    PATTERN = "episodes*.jsonl"
+
+    def __init__(self, folder: Path) -> None:
+        self.folder = Path(folder)
+
+    @classmethod
+    def is_run(cls, folder: Path) -> bool:
+        return any(Path(folder).glob(cls.PATTERN))
+
+    @property
+    def paths(self) -> list[Path]:
+        return sorted(self.folder.glob(self.PATTERN))
+
+    def __iter__(self) -> Iterator[EpisodeRecord]:
+        for path in self.paths:
+            yield from map(EpisodeRecord.from_dict, jsonl.read_lines(path))
+
+    def finished(self) -> dict[EpisodeKey, EpisodeRecord]:
+        """The finished episode of each key, whichever shard played it."""
+        return finished_by_key(self)
+
+    def outcomes(self) -> list[EpisodeRecord]:
+        """Each key's finished record, or else its latest error (what results count)."""
+        done = self.finished()
+        failed = {r.key: r for r in self if r.status == "error" and r.key not in done}
+        return [*done.values(), *failed.values()]
+
+
 def finished_by_key(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, EpisodeRecord]:
     """The finished episode of each key (the first one, should a key repeat)."""
     done: dict[EpisodeKey, EpisodeRecord] = {}
@@ -161,7 +202,7 @@ def finished_by_key(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, Episod
 
 
 def run_records(folder: Path) -> list[EpisodeRecord]:
-    """Every record of the run in ``folder``, in the order written: the one place that
-    reads a run folder's records (metrics, reports, bundles and verification use it)."""
-    path = Path(folder) / RECORDS_FILE
-    return list(EpisodeLog(path)) if path.exists() else []
+    """Every record of the run in ``folder``, every shard's file, in the order written: the
+    one place that reads a run folder's records (metrics, reports, bundles and
+    verification use it)."""
+    return list(RunRecords(folder))

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -20,9 +21,9 @@ from swiftsage.evaluate.plots import plot_trajectories
 from swiftsage.evaluate.provenance import provenance_line, record_provenance
 from swiftsage.evaluate.records import (
     CONFIG_FILE,
-    RECORDS_FILE,
     EpisodeLog,
     EpisodeRecord,
+    RunRecords,
     finished_by_key,
     run_records,
 )
@@ -34,6 +35,7 @@ from swiftsage.evaluate.results import (
     summarize,
 )
 from swiftsage.evaluate.runner import EvalSettings, Evaluator, Proposer, RunSummary
+from swiftsage.evaluate.shards import Shard, shard_lock
 from swiftsage.evaluate.tracking import WandbTracker
 from swiftsage.hashing import config_hash
 from swiftsage.llm.credentials import redact_secrets
@@ -149,32 +151,26 @@ def evaluate_agent(
     identity: dict,
     policy: Proposer | None = None,
 ) -> EvalRun:
-    """Play every selected episode not yet in the run's ``episodes.jsonl``; then report."""
+    """Play every selected episode of this ``eval.shard`` not yet in the run folder's
+    records (any shard's); then results and plots over every shard's records."""
+    shard = Shard.parse(cfg.eval.shard)
+    if cfg.env.worlds_per_jvm < 1:
+        raise ConfigError(f"env.worlds_per_jvm must be ≥ 1, got {cfg.env.worlds_per_jvm}")
     folder, digest = run_folder(cfg, identity)
     folder.mkdir(parents=True, exist_ok=True)
     versions = record_provenance(folder, has_records=bool(run_records(folder)))
+    records_path = folder / shard.log_name
     config = redact_secrets(cfg)
-    (folder / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
-    episode_log = EpisodeLog(folder / RECORDS_FILE)
-    tracker = WandbTracker.from_config(cfg, name=f"{cfg.agent.name}-{digest}", config=config,
-                                       save_dir=folder)  # fmt: skip
-    options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
-    with EnvPool(cfg.env.num_workers, options, max_attempts=cfg.env.max_attempts,
-                 start_timeout_s=cfg.env.start_timeout_s) as pool:  # fmt: skip
-        episodes = select_episodes(pool, cfg)
-        evaluator = Evaluator(
-            pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
-            episode_log=episode_log, settings=settings_from(cfg, policy), policy=policy,
-            on_episode=tracker.on_episode if tracker else None, progress=cfg.progress,
-        )  # fmt: skip
-        summary = evaluator.run(episodes)
+    with shard_lock(records_path, shard):
+        (folder / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
+        name = f"{cfg.agent.name}-{digest}{shard.tag}"
+        tracker = WandbTracker.from_config(cfg, name=name, config=config, save_dir=folder)
+        summary, episodes = _play(cfg, make_agent, policy, digest, records_path, shard, tracker)
     wanted = {(*e, cfg.agent.name, digest) for e in episodes}
-    everything = run_records(folder)
-    records = [r for r in finished_by_key(everything).values() if r.key in wanted]
-    failed = [r for r in everything if r.status == "error" and r.key in wanted
-              and r.key not in {f.key for f in records}]  # fmt: skip
+    outcomes = [r for r in RunRecords(folder).outcomes() if r.key in wanted]
+    records = [r for r in outcomes if r.status == "finished"]
     results = summarize(
-        [*records, *failed],
+        outcomes,
         cfg.agent.name,
         cfg.agent.paper_row,
         scoring=scoring_from(cfg.eval),
@@ -185,8 +181,8 @@ def evaluate_agent(
     limit = "per-task step limits" if cfg.eval.step_limits else step_limit_of(cfg)
     table = results_markdown(results, step_limit=limit, paper_row=cfg.agent.paper_row,
                              card=protocol_card(cfg, episodes), notes=notes)  # fmt: skip
-    (folder / "results.md").write_text(table)
-    (folder / "results.csv").write_text(results_csv(results))
+    _write(folder / "results.md", table)
+    _write(folder / "results.csv", results_csv(results))
     plot = None
     if cfg.eval.plot and records:
         runs = {cfg.agent.name: records}
@@ -194,7 +190,7 @@ def evaluate_agent(
             runs["oracle"] = oracle
         plot = plot_trajectories(runs, folder / "trajectories.png")
     if tracker is not None:
-        tracker.finish(results, records, plot, episode_log.path)
+        tracker.finish(results, records, plot, records_path)
     if cfg.explorer.enabled:
         write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
     return EvalRun(folder, summary, results, table, plot)
@@ -227,13 +223,46 @@ def oracle_note(episodes: list[tuple[str, int]], oracle: list[EpisodeRecord]) ->
     )
 
 
+def _play(
+    cfg: DictConfig,
+    make_agent: Callable[[], Agent],
+    policy: Proposer | None,
+    digest: str,
+    records_path: Path,
+    shard: Shard,
+    tracker: WandbTracker | None,
+) -> tuple[RunSummary, list[tuple[str, int]]]:
+    """Play the shard's unfinished episodes; return the summary and the whole selection."""
+    episode_log = EpisodeLog(records_path)
+    options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
+    with EnvPool(cfg.env.num_workers, options, max_attempts=cfg.env.max_attempts,
+                 start_timeout_s=cfg.env.start_timeout_s,
+                 worlds_per_jvm=cfg.env.worlds_per_jvm) as pool:  # fmt: skip
+        episodes = select_episodes(pool, cfg)
+        evaluator = Evaluator(
+            pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
+            episode_log=episode_log, settings=settings_from(cfg, policy), policy=policy,
+            on_episode=tracker.on_episode if tracker else None, progress=cfg.progress,
+            done=RunRecords(records_path.parent).finished(),
+        )  # fmt: skip
+        summary = evaluator.run(shard.select(episodes))
+    return summary, episodes
+
+
+def _write(path: Path, text: str) -> None:
+    """Replace ``path`` in one step (shards finishing together each rewrite it whole)."""
+    partial = path.with_name(f".{path.name}.{os.getpid()}")
+    partial.write_text(text)
+    partial.replace(path)
+
+
 def _oracle_records(cfg: DictConfig, wanted: set) -> list[EpisodeRecord]:
     """Oracle episodes of the same variations, simplifications and step limits."""
     episodes = {key[:2] for key in wanted}
     settings = settings_from(cfg)
     found = []
     for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob(f"*/{CONFIG_FILE}")):
-        other = OmegaConf.load(path.parent / "config.yaml").eval
+        other = OmegaConf.load(path).eval
         theirs = EvalSettings(other.simplifications, other.step_limit,
                               step_limits=step_limits(other),
                               limit_moves=other.get("limit_moves", True))  # fmt: skip
