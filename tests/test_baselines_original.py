@@ -123,8 +123,9 @@ def test_saycan_original_sends_five_samples_at_half_temperature(
     assert _prompt_of(request).endswith(episode_task_tail(agent))
     assert decision.info["samples"] == [s.strip() for s in samples]
     assert decision.action == "teleport to kitchen" and decision.info["grounding"] == "prediction 2"
-    # no sample is a candidate: SentenceBERT over the samples picks a valid action
-    llm_server.script(Reply(choices=("grab the bowl", "take the bowl", "get bowl", "a", "b")))
+    # no sample is an action the simulator accepts ("take"/"get" are pick-up words it
+    # knows): SentenceBERT over the samples picks a valid action
+    llm_server.script(Reply(choices=("grab the bowl", "the bowl", "bowl please", "a", "b")))
     second = episode.step()
     assert second.info["grounding"] == "sentence similarity"
     assert second.action in (episode.view.valid_actions or ()) or second.action.startswith("open")

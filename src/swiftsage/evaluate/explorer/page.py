@@ -12,7 +12,7 @@ from omegaconf import OmegaConf
 
 from swiftsage.evaluate.explorer.data import RunData, page_data, representative
 from swiftsage.evaluate.explorer.tags import TagRules
-from swiftsage.evaluate.records import run_records
+from swiftsage.evaluate.records import CONFIG_FILE, run_records
 
 PLACEHOLDER = "__EXPLORER_DATA__"
 
@@ -65,4 +65,4 @@ def write_index(path: Path, folders: Sequence[Path], explorer_cfg: Any, title: s
 
 def oracle_runs(runs_root: Path) -> list[Path]:
     """The oracle's run folders under ``<outputs>/runs``."""
-    return sorted(p.parent for p in (runs_root / "oracle").glob("*/episodes.jsonl"))
+    return sorted(p.parent for p in (runs_root / "oracle").glob(f"*/{CONFIG_FILE}"))
