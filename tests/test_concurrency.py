@@ -169,8 +169,12 @@ def test_two_shard_processes_play_exactly_the_unsharded_runs_episodes(compose_cf
     assert files == ["episodes.shard-0-of-2.jsonl", "episodes.shard-1-of-2.jsonl"]
     assert steps_by_episode(folder) == steps_by_episode(whole.folder)
     assert len(list(RunRecords(folder))) == 4  # each episode played once, by one shard
+
     # results, report and a rerun all see the shards as one run
-    assert render_report([folder]) == render_report([whole.folder])
+    def report(run: Path) -> str:  # the same but for the folder it names
+        return render_report([run]).replace(str(run), "<run>")
+
+    assert report(folder) == report(whole.folder)
     again = evaluate(compose_cfg(*random_overrides(tmp_path / "sharded"), "progress=false"),
                      tmp_path / "h2")  # fmt: skip
     assert (again.summary.skipped, again.summary.finished) == (4, 0)

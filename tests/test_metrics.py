@@ -162,6 +162,12 @@ def test_runs_are_labelled_by_the_settings_that_differ():
         [config(1, "gpt4"), config(5, "gpt4"), config(5, "gpt4o", "gpt-4o")], ["a", "b", "c"]
     )
     assert labels == ["data.k=1, llm=gpt4", "data.k=5, llm=gpt4", "data.k=5, llm=gpt4o"]
+    # an option that differs stands for the options nested in it (agent.rules, …)
+    nested = [
+        {"agent": {"name": "oracle", "rules": None}},
+        {"agent": {"name": "saycan", "rules": {"name": "saycan_original", "n": 5}}},
+    ]
+    assert distinguishing_labels(nested, ["a", "b"]) == ["agent=oracle", "agent=saycan"]
     same = distinguishing_labels([config(1, "a"), config(1, "a")], ["swiftsage@1a", "swiftsage@2b"])
     assert same == ["swiftsage@1a", "swiftsage@2b"]  # nothing differs: agent@folder
 

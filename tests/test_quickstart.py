@@ -32,5 +32,6 @@ def test_the_quickstart_runs_the_whole_loop(llm_server, tmp_path):
     runs = tmp_path / "outputs" / "runs"
     assert {p.name for p in runs.iterdir()} == {"oracle", "swift_only", "swiftsage"}
     assert list(runs.glob("swiftsage/*/trajectories.png"))
-    assert "| Task | oracle@" in proc.stdout and "swiftsage@" in proc.stdout
+    # the runs side by side, labelled by what distinguishes them
+    assert "| Task | agent=oracle" in proc.stdout and "| agent=swiftsage" in proc.stdout
     assert llm_server.count >= 2

@@ -40,8 +40,8 @@ def test_plan_then_ground_gives_an_action_buffer_and_usage(sage, llm_server):
     grounding = sage.ground(state, plan)
     assert grounding.actions == [
         "teleport to bathroom",
-        "pick up unknown substance b",
-        "focus on unknown substance b",
+        "pick up unknown substance B",
+        "focus on unknown substance B",
     ]
     assert [d.reason for d in grounding.dropped] == ["unknown action type 'GRAB'"]
     assert not grounding.reprompted and grounding.usage[0].prompt_tokens == 1100

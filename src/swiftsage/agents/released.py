@@ -23,7 +23,7 @@ from swiftsage.agents.swift_only import is_valid
 from swiftsage.data.formats import visited_rooms
 from swiftsage.env.records import StepRecord
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.evaluate.episode import EnvView, ground_go_to
 from swiftsage.rules import buffer as buf
 from swiftsage.rules.history import HistoryEntry, clean_history
 from swiftsage.rules.switching import (
@@ -62,10 +62,23 @@ class StopRules:
             raise ConfigError("agent.stop.zero_reward_window and max_idle_iterations must be >= 1")
 
 
-def in_v(listed: Sequence[str], view: EnvView) -> Callable[[str], bool]:
-    """The released code's "∈ V": the filtered list, through the project's validity test."""
-    members, filtered = set(listed), replace(view, valid_actions=tuple(listed))
-    return lambda action: action in members or is_valid(action, filtered)
+def in_v(
+    listed: Sequence[str], view: EnvView, keeps: Callable[[str], bool]
+) -> Callable[[str], bool]:
+    """The released code's "∈ V" over the project's validity test: an action of the
+    filtered list ``listed``, or one the simulator accepts whose listed spelling the filter
+    kept; an accepted action the list spells no way is judged by the filter (``keeps``)."""
+    members = set(listed)
+
+    def valid(action: str) -> bool:
+        if action in members:
+            return True
+        if not is_valid(action, view):
+            return False
+        spelled = view.canonical(ground_go_to(action, view))
+        return spelled in members if spelled is not None else keeps(action)
+
+    return valid
 
 
 @dataclass
@@ -168,6 +181,11 @@ class ReleasedSwiftSage:
         return filter_valid_actions(self.view.valid_actions or (), self.state.task_id,
                                     self.state.task, self.rules.valid_filter)  # fmt: skip
 
+    def _filter_keeps(self, action: str) -> bool:
+        """Whether the B1 filter would keep ``action`` had the list spelt it so."""
+        return action in filter_valid_actions([action], self.state.task_id, self.state.task,
+                                              self.rules.valid_filter)  # fmt: skip
+
     def _decision(self, action: str, module: str, **info: Any) -> Decision:
         merged = {**self._info, **info}
         calls, self._calls, self._info = tuple(self._calls), [], {}
@@ -184,7 +202,7 @@ class ReleasedSwiftSage:
                 yield self._end("idle")
                 return
             listed = self._valid_list()
-            valid = in_v(listed, self.view)
+            valid = in_v(listed, self.view, self._filter_keeps)
             room = current_room(self.view.look)
             s.room_looks[room or ""] = self.view.look
             s.looks.append(self.view.look)

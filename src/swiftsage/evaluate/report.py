@@ -65,10 +65,9 @@ def distinguishing_labels(
     keys = sorted({k for flat in flats for k in flat})
     differing = [k for k in keys if len({repr(flat.get(k)) for flat in flats}) > 1]
     groups = {k.removesuffix(".name") for k in differing if k.endswith(".name")}
+    # a differing option (``agent=…``) stands for everything inside it, nested options too
     shown = [
-        k
-        for k in differing
-        if k.endswith(".name") or not any(k.startswith(g + ".") for g in groups)
+        k for k in differing if not any(k.startswith(g + ".") and k != f"{g}.name" for g in groups)
     ]
     labels = []
     for flat, fallback in zip(flats, fallbacks, strict=True):
