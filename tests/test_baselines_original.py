@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from episodes import start_for
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.agents.base import EpisodeInfo
 from swiftsage.agents.react import ReActAgent
 from swiftsage.agents.reflexion import ReflexionAgent
 from swiftsage.agents.saycan import SayCanAgent
@@ -18,12 +18,10 @@ from swiftsage.agents.swift_only import SwiftOnlyAgent
 from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.baselines.transcript import token_counter
 from swiftsage.data.prepare import trajectory_store_dir
-from swiftsage.env.session import episode_seed
-from swiftsage.evaluate.episode import EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.evaluate.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
-from swiftsage.tasks import get_task
 
 TRAJECTORIES = Path(__file__).parent / "data" / "trajectories"
 
@@ -33,10 +31,7 @@ class Episode:
 
     def __init__(self, session, agent, task_id="4-2", variation=225):
         self.session, self.agent = session, agent
-        self.view = start_episode(session, EpisodeSpec(task_id, variation, "easy", 100))
-        task = get_task(task_id)
-        seed = episode_seed(task, variation)
-        agent.reset(EpisodeInfo(task, variation, self.view.task_description, seed), self.view)
+        self.view = start_for(session, agent, task_id, variation)
         agent.observe(self.view)
 
     def step(self, candidates=None):

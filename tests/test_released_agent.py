@@ -3,20 +3,17 @@ scripted Swift beams and the real litellm client talking to the scripted LLM ser
 
 import pytest
 
+from episodes import start_for
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.agents.base import EpisodeInfo
 from swiftsage.agents.factory import _fallback_ranker
 from swiftsage.agents.released import ReleasedSwiftSage
 from swiftsage.agents.swiftsage import SwiftSageAgent, build_swiftsage
 from swiftsage.baselines.rerank import SentenceReranker
-from swiftsage.env.session import episode_seed
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.episode import (
-    EpisodeSpec,
     StepRequest,
     ground_go_to,
-    start_episode,
     take_step,
 )
 from swiftsage.evaluate.records import EpisodeLog
@@ -24,7 +21,6 @@ from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.sage.sage import Sage
 from swiftsage.swift.context import ContextBuilder
-from swiftsage.tasks import get_task
 
 PLAN = "Answer 1: a non-living thing, e.g. the bowl.\nAnswer 4: look at the bowl."
 WALK = ["teleport to kitchen", "teleport to hallway", "teleport to kitchen"]
@@ -35,12 +31,7 @@ class Episode:
 
     def __init__(self, session, agent, task_id="4-2", variation=225):
         self.session, self.agent = session, agent
-        self.view = start_episode(session, EpisodeSpec(task_id, variation, "easy", 100))
-        task = get_task(task_id)
-        info = EpisodeInfo(
-            task, variation, self.view.task_description, episode_seed(task, variation)
-        )
-        agent.reset(info, self.view)
+        self.view = start_for(session, agent, task_id, variation)
         self.context = agent.observe(self.view)
 
     def step(self, beams=()):

@@ -5,19 +5,17 @@ from types import SimpleNamespace
 
 import pytest
 
+from episodes import start_for
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.agents.base import EpisodeInfo
 from swiftsage.agents.swiftsage import SwiftSageAgent
-from swiftsage.env.session import episode_seed
-from swiftsage.evaluate.episode import EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.evaluate.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.sage import Sage
 from swiftsage.swift.context import ContextBuilder
-from swiftsage.tasks import get_task
 
 PLAN = "Q1: a non-living thing, e.g. the bowl in the kitchen.\nQ4: go to the kitchen.\nQ5: none."
 
@@ -27,13 +25,7 @@ class Episode:
 
     def __init__(self, session, agent, task_id="4-2", variation=225):
         self.session, self.agent = session, agent
-        spec = EpisodeSpec(task_id, variation, "easy", 100)
-        self.view = start_episode(session, spec)
-        task = get_task(task_id)
-        agent.reset(
-            EpisodeInfo(task, variation, self.view.task_description, episode_seed(task, variation)),
-            self.view,
-        )
+        self.view = start_for(session, agent, task_id, variation)
         self.context = agent.observe(self.view)
 
     def step(self, candidates=()):
