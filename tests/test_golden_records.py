@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from omegaconf import OmegaConf
+from omegaconf import DictConfig, OmegaConf
 
 from llm_server import Reply
 from recipes.evaluate import evaluate, run_identity
@@ -117,10 +117,12 @@ def stable_table(path: Path) -> str:
     return text.replace(made_with, "Made with VERSIONS.")
 
 
-def stable_digest(cfg) -> str:
-    """The run's folder hash with the scripted server's port and cache folder fixed."""
+def stable_digest(cfg: DictConfig, digest: str) -> str:
+    """The run's folder hash; for agents that call the scripted server, the hash of the run
+    identity with that server's port and cache folder fixed."""
     if not cfg.agent.uses_llm:
-        return config_hash(run_identity(cfg))
+        return digest
+    assert digest == config_hash(run_identity(cfg))
     fixed = OmegaConf.merge(cfg, {"llm": {"api_base": SERVER, "cache_dir": CACHE}})
     return config_hash(run_identity(fixed))
 
@@ -154,7 +156,7 @@ def test_records_and_results_match_the_golden_run(case, request, compose_cfg, tm
         shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path / "art", cfg.data, cfg.env))
     run = evaluate(cfg, tmp_path / "hydra")
     assert run.summary.errors == 0 and run.summary.finished == 1
-    digest, golden_digest = run.folder.name, stable_digest(cfg)
+    digest = run.folder.name
     [records] = sorted(run.folder.glob("episodes*.jsonl"))
-    check_golden(f"{case}.jsonl", stable_lines(records).replace(digest, golden_digest))
+    check_golden(f"{case}.jsonl", stable_lines(records).replace(digest, stable_digest(cfg, digest)))
     check_golden(f"{case}.results.md", stable_table(run.folder / "results.md"))
