@@ -37,7 +37,7 @@ from swiftsage.agents.reflexion import ReflexionAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.baselines.demos import demos_from_config
 from swiftsage.data.trajectories import Trajectory
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.jsonl import read_lines
 from swiftsage.llm.backend import load_litellm
 from swiftsage.sage import Sage, SageState, build_memory

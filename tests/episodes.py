@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from swiftsage.agents.base import EpisodeInfo
+from swiftsage.env.episode import EpisodeSpec, start_episode
 from swiftsage.env.session import episode_seed
-from swiftsage.evaluate.episode import EnvView, EpisodeSpec, start_episode
+from swiftsage.env.view import EnvView
 from swiftsage.tasks import get_task
 
 

@@ -17,7 +17,7 @@ from swiftsage.agents.sage_only import SageOnlyAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.data.prepare import trajectory_store_dir
-from swiftsage.evaluate.episode import StepRequest, take_step
+from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig

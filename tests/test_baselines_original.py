@@ -18,7 +18,7 @@ from swiftsage.agents.swift_only import SwiftOnlyAgent
 from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.baselines.transcript import token_counter
 from swiftsage.data.prepare import trajectory_store_dir
-from swiftsage.evaluate.episode import StepRequest, take_step
+from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig

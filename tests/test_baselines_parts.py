@@ -9,11 +9,11 @@ from hydra.errors import ConfigCompositionException
 from hydra.utils import instantiate
 
 from swiftsage.baselines.demos import TrajectoryDemos, demos_from_config
-from swiftsage.baselines.grounding import nearest_valid
 from swiftsage.baselines.parsing import parse_candidates, parse_step
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.turns import Turn, recent
 from swiftsage.data.trajectories import Trajectory
+from swiftsage.env.grounding import nearest_valid
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import EpisodeRecord, StepLog, TrialRecord
 from swiftsage.evaluate.results import summarize

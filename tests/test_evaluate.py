@@ -10,7 +10,8 @@ from pathlib import Path
 import pytest
 
 from recipes.evaluate import evaluate
-from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.env.grounding import ground_go_to
+from swiftsage.env.view import EnvView
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
 from swiftsage.evaluate.results import side_by_side, summarize
 

@@ -8,7 +8,7 @@ from collections.abc import Sequence
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.swift_only import ground_buffered
 from swiftsage.env import EnvPool
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.evaluate.runner import EvalSettings, Evaluator

@@ -10,12 +10,9 @@ from swiftsage.agents.factory import _fallback_ranker
 from swiftsage.agents.released import ReleasedSwiftSage
 from swiftsage.agents.swiftsage import SwiftSageAgent, build_swiftsage
 from swiftsage.baselines.rerank import SentenceReranker
+from swiftsage.env.episode import StepRequest, take_step
+from swiftsage.env.grounding import ground_go_to
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.episode import (
-    StepRequest,
-    ground_go_to,
-    take_step,
-)
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig

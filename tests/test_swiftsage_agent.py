@@ -9,7 +9,7 @@ from episodes import start_for
 from llm_server import Reply
 from recipes.evaluate import evaluate
 from swiftsage.agents.swiftsage import SwiftSageAgent
-from swiftsage.evaluate.episode import StepRequest, take_step
+from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig

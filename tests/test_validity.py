@@ -8,10 +8,11 @@ import re
 import pytest
 
 from swiftsage.agents.saycan import rerank_targets
-from swiftsage.agents.swift_only import best_candidate, is_valid
-from swiftsage.baselines.grounding import nearest_valid
+from swiftsage.agents.swift_only import best_candidate
+from swiftsage.env.episode import EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.env.grounding import is_valid, nearest_valid
 from swiftsage.env.validity import ParserTable, Trigger, simulator_text
-from swiftsage.evaluate.episode import EnvView, EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.env.view import EnvView
 from swiftsage.tasks import get_task
 
 REJECTED = "No known action matches that input."

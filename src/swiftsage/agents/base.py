@@ -19,7 +19,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any, Protocol
 
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.tasks import TaskSpec
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 
 
 class OracleAgent(NoSwift):

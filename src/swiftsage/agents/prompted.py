@@ -14,14 +14,14 @@ from __future__ import annotations
 from typing import Any
 
 from swiftsage.agents.base import EpisodeInfo, NoSwift
-from swiftsage.agents.swift_only import is_valid
 from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.released import Embed, Grounded, RecordedActions, flatten
 from swiftsage.baselines.templates import require_prompt
 from swiftsage.baselines.transcript import PromptWindow, cut_demos
 from swiftsage.baselines.turns import TurnLog, recent
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.grounding import is_valid
+from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message, TemplateSet, prompt_name
 

@@ -6,7 +6,7 @@ import random
 from collections.abc import Sequence
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 
 
 class RandomAgent(NoSwift):

@@ -24,9 +24,9 @@ from swiftsage.agents.base import Decision
 from swiftsage.agents.prompted import PromptedAgent
 from swiftsage.baselines.config import ReActPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
-from swiftsage.baselines.grounding import nearest_valid
 from swiftsage.baselines.parsing import Step, parse_step
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.grounding import nearest_valid
+from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
 

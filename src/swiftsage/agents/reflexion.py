@@ -22,8 +22,8 @@ from swiftsage.agents.base import Retry
 from swiftsage.agents.react import ReActAgent
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.turns import recent
+from swiftsage.env.view import EnvView
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.episode import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
 

@@ -19,11 +19,11 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.agents.swift_only import is_valid
 from swiftsage.data.formats import visited_rooms
+from swiftsage.env.grounding import ground_go_to, is_valid
 from swiftsage.env.records import StepRecord
+from swiftsage.env.view import EnvView
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.episode import EnvView, ground_go_to
 from swiftsage.rules import buffer as buf
 from swiftsage.rules.history import HistoryEntry, clean_history
 from swiftsage.rules.switching import (

@@ -14,9 +14,10 @@ from collections.abc import Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
-from swiftsage.agents.swift_only import ground_buffered, is_valid
+from swiftsage.agents.swift_only import ground_buffered
+from swiftsage.env.grounding import is_valid
 from swiftsage.env.records import StepRecord
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 

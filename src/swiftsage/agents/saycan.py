@@ -23,7 +23,7 @@ from swiftsage.baselines.config import SayCanPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.parsing import parse_candidates
 from swiftsage.baselines.rerank import SentenceReranker
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
 

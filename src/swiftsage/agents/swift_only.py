@@ -13,8 +13,9 @@ from typing import Any
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
 from swiftsage.baselines.released import RecordedActions, rewrite
+from swiftsage.env.grounding import ground_go_to, is_valid
 from swiftsage.env.records import StepRecord
-from swiftsage.evaluate.episode import EnvView, ground_go_to
+from swiftsage.env.view import EnvView
 
 ContextFn = Callable[[str, Sequence[StepRecord], str, str], str]
 
@@ -22,20 +23,6 @@ ContextFn = Callable[[str, Sequence[StepRecord], str, str], str]
 def start_step(view: EnvView) -> StepRecord:
     """The episode's start as step 0: v4 never shows step 0, only the steps after it."""
     return StepRecord("(start)", "", 0, 0, False, 0, "", view.look, view.inventory)
-
-
-def is_valid(action: str, view: EnvView) -> bool:
-    """Whether the simulator accepts ``action`` (or the ``teleport to`` it is sent as)."""
-    return view.accepts(action) or view.accepts(ground_go_to(action, view))
-
-
-def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
-    """A buffered Sage action as sent (see :func:`ground_go_to`), with its ``buffer_event``
-    (``ran``, or ``repaired`` and ``buffer_from`` when grounding changed it)."""
-    action = ground_go_to(entry, view)
-    if action == entry:
-        return action, {"buffer_event": "ran"}
-    return action, {"buffer_event": "repaired", "buffer_from": entry}
 
 
 class SwiftHistory:
@@ -61,6 +48,15 @@ class SwiftHistory:
     @property
     def last_action(self) -> str | None:
         return self.executed[-1].action if len(self.executed) > 1 else None
+
+
+def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
+    """A buffered Sage action as sent (see :func:`ground_go_to`), with its ``buffer_event``
+    (``ran``, or ``repaired`` and ``buffer_from`` when grounding changed it)."""
+    action = ground_go_to(entry, view)
+    if action == entry:
+        return action, {"buffer_event": "ran"}
+    return action, {"buffer_event": "repaired", "buffer_from": entry}
 
 
 def best_candidate(candidates: Sequence[str], view: EnvView, avoid: str | None) -> str | None:

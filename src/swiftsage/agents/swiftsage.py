@@ -16,14 +16,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.agents.swift_only import (
-    ContextFn,
-    SwiftHistory,
-    best_candidate,
-    ground_buffered,
-    is_valid,
-)
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate, ground_buffered
+from swiftsage.env.grounding import is_valid
+from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 

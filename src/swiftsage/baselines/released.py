@@ -4,7 +4,7 @@
 into one action; the loop stop (F1) ends an episode that repeats itself. Every threshold
 and matched string comes from :class:`~swiftsage.baselines.config.ReleasedGroundingConfig`
 and :class:`~swiftsage.baselines.config.LoopStopConfig`. "Is this prediction valid" is
-:func:`swiftsage.agents.swift_only.is_valid`, with the released filters on top of it.
+:func:`swiftsage.env.grounding.is_valid`, with the released filters on top of it.
 
 One difference cannot be reproduced: the released candidates are a Python set, so among
 candidates of equal length its order (hash-seeded) broke ties; ours keep the simulator's

@@ -15,16 +15,11 @@ from typing import Protocol
 
 from swiftsage.agents.base import Agent, Decision, EpisodeInfo, Retry
 from swiftsage.env import EnvPool
+from swiftsage.env.episode import EpisodeSpec, StepRequest, start_episode, take_step
+from swiftsage.env.grounding import ground_go_to
 from swiftsage.env.session import episode_seed
+from swiftsage.env.view import EnvView
 from swiftsage.evaluate.decisions import Decisions
-from swiftsage.evaluate.episode import (
-    EnvView,
-    EpisodeSpec,
-    StepRequest,
-    ground_go_to,
-    start_episode,
-    take_step,
-)
 from swiftsage.evaluate.progress import EvalProgress
 from swiftsage.evaluate.records import (
     EpisodeKey,

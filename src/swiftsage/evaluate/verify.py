@@ -20,8 +20,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.base import Agent, Decision, EpisodeInfo
 from swiftsage.env import EnvPool, JvmOptions
+from swiftsage.env.view import EnvView
 from swiftsage.evaluate.bundle import Bundle, read_bundle, recorded_calls
-from swiftsage.evaluate.episode import EnvView
 from swiftsage.evaluate.provenance import SIMULATOR_KEY, current_versions
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, finished_by_key, run_records
 from swiftsage.evaluate.runner import Evaluator
