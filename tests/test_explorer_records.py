@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
-from swiftsage.agents.swift_only import ground_buffered
+from swiftsage.agents.sage_buffer import ground_buffered
 from swiftsage.env import EnvPool
 from swiftsage.env.view import EnvView
 from swiftsage.evaluate.explorer import TagRules, episode_tags

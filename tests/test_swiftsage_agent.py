@@ -121,9 +121,9 @@ def test_the_buffer_stops_after_two_consecutive_failures(session, agent, llm_ser
     assert first.info["plan"] == PLAN and len(first.info["buffer_actions"]) == 6
     assert first.info["buffer_event"] == "ran" and "buffer_dropped" not in first.info
     # PICK(unicorn) is invalid (one failure), LOOK(bowl) is next: still in the buffer
-    assert episode.context is None and agent.failures == 1
+    assert episode.context is None and agent.buffer.failures == 1
     second = episode.step()
-    assert second.action == "look at bowl" and agent.failures == 0
+    assert second.action == "look at bowl" and agent.buffer.failures == 0
     assert second.info["buffer_dropped"] == [first.info["buffer_actions"][1]]
     # OPEN(the moon), OPEN(the sun): two failures in a row end the buffer before LOOK(chair)
     assert not agent.buffer and episode.context is not None
@@ -139,7 +139,7 @@ def test_the_buffer_keeps_actions_the_simulator_accepts_in_any_spelling(session,
     first = episode.step(["fly"])
     assert first.action == "teleport to Kitchen" and first.action not in episode.view.valid_actions
     assert episode.view.observation == "You teleport to the kitchen."
-    assert episode.context is None and agent.failures == 0  # "look at the Bowl" is kept
+    assert episode.context is None and agent.buffer.failures == 0  # "look at the Bowl" is kept
     assert episode.step().action == "look at the Bowl"
     assert episode.view.observation.startswith("a bowl")
 

@@ -13,7 +13,7 @@ from typing import Any
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
 from swiftsage.baselines.released import RecordedActions, rewrite
-from swiftsage.env.grounding import ground_go_to, is_valid
+from swiftsage.env.grounding import is_valid
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
 
@@ -48,15 +48,6 @@ class SwiftHistory:
     @property
     def last_action(self) -> str | None:
         return self.executed[-1].action if len(self.executed) > 1 else None
-
-
-def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
-    """A buffered Sage action as sent (see :func:`ground_go_to`), with its ``buffer_event``
-    (``ran``, or ``repaired`` and ``buffer_from`` when grounding changed it)."""
-    action = ground_go_to(entry, view)
-    if action == entry:
-        return action, {"buffer_event": "ran"}
-    return action, {"buffer_event": "repaired", "buffer_from": entry}
 
 
 def best_candidate(candidates: Sequence[str], view: EnvView, avoid: str | None) -> str | None:

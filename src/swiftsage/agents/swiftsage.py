@@ -11,12 +11,12 @@ actions, and control returns to Swift when it is empty.
 
 from __future__ import annotations
 
-from collections import deque
 from collections.abc import Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate, ground_buffered
+from swiftsage.agents.sage_buffer import SageBuffer
+from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate
 from swiftsage.env.grounding import is_valid
 from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
@@ -32,22 +32,18 @@ class SwiftSageAgent:
         self.sage = sage
         self.switch = switch
         self.signals_exception = PhraseMatcher(switch.exception_phrases)
+        self.buffer = SageBuffer(sage, switch.max_buffer_failures, self.signals_exception)
         self._critical = tuple(switch.critical_prefixes)
         self.task_id = ""
-        self.buffer: deque[str] = deque()
-        self.failures = 0
         self.sage_has_run = False
         self._last_from_buffer = False
-        self._dropped: list[str] = []  # buffered actions removed since the last decision
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
         self.history.start(episode, view)
         self.task_id = episode.task.task_id
         self.buffer.clear()
-        self.failures = 0
         self.sage_has_run = False
         self._last_from_buffer = False
-        self._dropped = []
 
     # -- switch conditions -------------------------------------------------------------
 
@@ -59,25 +55,9 @@ class SwiftSageAgent:
     def observe(self, view: EnvView) -> str | None:
         self.history.observe(view)
         if self._last_from_buffer and view.step is not None:
-            failed = self.signals_exception(view.step.observation)
-            self.failures = self.failures + 1 if failed else 0
-        self._prune(view)
+            self.buffer.outcome(view.step.observation)
+        self.buffer.prune(view)
         return None if self.buffer else self.history.context(view)
-
-    def _prune(self, view: EnvView) -> int:
-        """Skip invalid buffered actions (each a failure); drop the buffer at the limit."""
-        skipped = 0
-        limit = self.switch.max_buffer_failures
-        while self.buffer and self.failures < limit and not is_valid(self.buffer[0], view):
-            self._dropped.append(self.buffer.popleft())
-            skipped += 1
-            self.failures += 1
-        if self.failures >= limit:
-            self._dropped += self.buffer
-            self.buffer.clear()
-        if not self.buffer:
-            self.failures = 0
-        return skipped
 
     # -- deciding --------------------------------------------------------------------------
 
@@ -92,7 +72,7 @@ class SwiftSageAgent:
         if reason is None:
             return Decision(choice, "swift", info=self._with_dropped(valid))
         calls, info = self._call_sage(view, reason)
-        info["skipped"] = self._prune(view)
+        info["skipped"] = self.buffer.prune(view)
         if self.buffer:
             popped = self._pop(view)
             return Decision(popped.action, "sage", calls, {**info, **valid, **popped.info})
@@ -115,26 +95,22 @@ class SwiftSageAgent:
     def _call_sage(self, view: EnvView, reason: str) -> tuple[tuple[dict, ...], dict]:
         state = SageState(self.task_id, self.history.task, tuple(self.history.executed[1:]),
                           view.look, view.inventory)  # fmt: skip
-        plan = self.sage.plan(state)
-        grounding = self.sage.ground(state, plan)
+        call = self.buffer.refill(state)
         self.sage_has_run = True
-        self.buffer = deque(grounding.actions)
-        self.failures = 0
-        calls = (plan.usage.to_dict(), *(u.to_dict() for u in grounding.usage))
+        grounding = call.grounding
         info = {"sage_call": True, "reason": reason, "buffer": len(grounding.actions),
-                "dropped": len(grounding.dropped), "switch_reason": reason, "plan": plan.text,
-                "buffer_actions": list(grounding.actions)}  # fmt: skip
-        return calls, info
+                "dropped": len(grounding.dropped), "switch_reason": reason,
+                "plan": call.plan.text, "buffer_actions": list(grounding.actions)}  # fmt: skip
+        return call.llm_calls, info
 
     def _pop(self, view: EnvView) -> Decision:
         self._last_from_buffer = True
-        action, info = ground_buffered(self.buffer.popleft(), view)
+        action, info = self.buffer.pop(view)
         return Decision(action, "sage", info=self._with_dropped(info))
 
     def _with_dropped(self, info: dict) -> dict:
         """``info`` with the buffered actions removed since the last decision, if any."""
-        dropped, self._dropped = self._dropped, []
-        return {**info, "buffer_dropped": dropped} if dropped else info
+        return {**info, **self.buffer.take_dropped()}
 
 
 def build_swiftsage(
