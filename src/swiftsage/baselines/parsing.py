@@ -2,28 +2,31 @@
 
 The parsers accept the shapes chat models write around the asked-for format: numbering,
 bullets, a ``> `` prompt marker, an ``Action:`` label, quotes, back-ticks, code fences, a
-trailing full stop. What cannot be used is returned as ``dropped`` with the reason.
+trailing full stop (the layouts :mod:`swiftsage.answer_lines` names for the baselines).
+What cannot be used is returned as ``dropped`` with the reason.
 """
 
 from __future__ import annotations
 
-import re
 from dataclasses import dataclass
 
-_FENCE = re.compile(r"^\s*```")
-_MARKERS = re.compile(r"^\s*(?:>\s*)?(?:\(?\d+[.):]\)?\s*|[-*•]\s+)?(?:action\s*\d*\s*:\s*)?", re.I)
-_QUOTES = "\"'`*"
+from swiftsage.answer_lines import (
+    BACKTICK_FENCE,
+    LIST_MARKERS,
+    answer_lines,
+    drop_final_stop,
+    strip_quotes,
+)
 
 
 def clean_line(line: str) -> str:
     """One answer line without list markers, labels, quotes and a final full stop."""
-    text = _MARKERS.sub("", line, count=1).strip()
-    text = text.strip(_QUOTES).strip()
-    return text[:-1].rstrip() if text.endswith(".") else text
+    text = LIST_MARKERS.split(line)[1].strip()
+    return drop_final_stop(strip_quotes(text))
 
 
 def _lines(text: str) -> list[str]:
-    return [line for line in text.splitlines() if line.strip() and not _FENCE.match(line)]
+    return [line.text for line in answer_lines(text, BACKTICK_FENCE)]
 
 
 @dataclass(frozen=True)

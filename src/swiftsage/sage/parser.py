@@ -4,8 +4,9 @@ Accepted per line: formal calls anywhere in the line (``Action 3: POUR(red paint
 ``3. pick(metal pot)``, ``**MOVE**(a, b)``, ``PICK[x]``, several calls on one line),
 repeats (``WAIT() x3``, ``repeat WAIT() 2 times``), and plain ScienceWorld text on a
 numbered, bulleted or ``Action`` line or inside a code fence (``2. pick up thermometer``).
-Code fences, numbering, bullets, Markdown and surrounding prose are ignored. Every other
-non-blank line is dropped with the reason, so a trace shows what could not be used.
+Code fences, numbering, bullets, Markdown (the layouts :mod:`swiftsage.answer_lines` names
+for Sage) and surrounding prose are ignored. Every other non-blank line is dropped with
+the reason, so a trace shows what could not be used.
 Object names keep their letter case (the simulator reads any case, and names such as
 ``unknown substance B`` differ from others only by a capital letter).
 """
@@ -15,20 +16,16 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from swiftsage.answer_lines import (
+    ANY_FENCE,
+    STEP_MARKERS,
+    answer_lines,
+    drop_final_stops,
+    remove_markup,
+)
 from swiftsage.sage.actions import ActionError, ActionTable
 
 MAX_REPEAT = 10
-_FENCE = re.compile(r"^\s*(```|~~~)")
-_MARKUP = re.compile(r"\*\*|__|`")
-_PREFIX = re.compile(
-    r"""^\s*(?:[-*•>]+\s*)?                       # bullet
-    (?:(?:action|step)\s*\#?\s*\d*\s*[:.)\-–=]\s*   # Action 1:  Step 2.  Action:
-      |\(?\d+\s*[.):\-–]\s*                       # 1.  2)  (3)  4 -
-      |\#\d+\s*[:.)]?\s*)                         # #5:
-    """,
-    re.IGNORECASE | re.VERBOSE,
-)
-_BULLET = re.compile(r"^\s*[-*•>]+\s*")
 _CALL_START = re.compile(r"\b([A-Za-z]+(?:[ _][A-Za-z]+)?)(\s*)([(\[])")
 _CLOSER = {"(": ")", "[": "]"}
 _TIMES = re.compile(
@@ -144,17 +141,10 @@ def parse_actions(text: str, table: ActionTable) -> ParseResult:
     """Every action in a grounding response, in order, and every line that gave none."""
     parsed: list[ParsedAction] = []
     dropped: list[Dropped] = []
-    in_fence = False
-    for raw in text.splitlines():
-        if _FENCE.match(raw):
-            in_fence = not in_fence
-            continue
-        line = raw.strip()
-        if not line:
-            continue
-        body = _MARKUP.sub("", line)
-        prefixed = bool(_PREFIX.match(body) or _BULLET.match(body)) or in_fence
-        body = _PREFIX.sub("", body) if _PREFIX.match(body) else _BULLET.sub("", body)
+    for answer_line in answer_lines(text, ANY_FENCE):
+        line = answer_line.text.strip()
+        marked, body = STEP_MARKERS.split(remove_markup(line))
+        prefixed = marked or answer_line.in_fence
         repeat = bool(_REPEAT_WORD.match(body))
         body = _REPEAT_WORD.sub("", body)
         body, count = _repeat_count(body)
@@ -163,7 +153,7 @@ def parse_actions(text: str, table: ActionTable) -> ParseResult:
             dropped.append(Dropped(line, "repeat instruction that refers to other steps"))
             continue
         if not calls and prefixed:
-            found = table.read(body.strip().rstrip("."))
+            found = table.read(drop_final_stops(body.strip()))
             if found is not None:
                 calls = [(found[0].name, found[1])]
         if not calls:
