@@ -1,5 +1,5 @@
 """Config schemas and helpers."""
 
-from swiftsage.config.schema import DataConfig, DataFormat, EnvConfig, register_schemas
+from swiftsage.config.schema import DataConfig, EnvConfig, register_schemas
 
-__all__ = ["DataConfig", "DataFormat", "EnvConfig", "register_schemas"]
+__all__ = ["DataConfig", "EnvConfig", "register_schemas"]

@@ -19,18 +19,12 @@ from swiftsage.baselines.config import (
     SayCanRulesConfig,
     SwiftOnlyRulesConfig,
 )
+from swiftsage.data.formats import DataFormat
 from swiftsage.env.session import JAVA_OPTS
 from swiftsage.llm.config import LLMConfig
 from swiftsage.rules.valid import FilterRules
 from swiftsage.sage.config import PromptConfig
 from swiftsage.tasks import TASK_IDS
-
-
-class DataFormat(StrEnum):
-    """How a Swift example's input is written."""
-
-    v4 = "v4"  # the released Swift checkpoint's format, byte for byte
-    readable = "readable"  # one field per line, for people and for other models
 
 
 @dataclass
