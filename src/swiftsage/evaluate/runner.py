@@ -101,6 +101,22 @@ class _Episode:
     end_reason: str | None = None  # why the agent ended the current trial, if it did
     end_calls: tuple[dict, ...] = ()  # the LLM calls of the decision that ended it
 
+    @property
+    def loaded(self) -> EnvView:
+        """The latest view (there is one once the trial's load has come back)."""
+        assert self.view is not None, "the episode's trial is not loaded yet"
+        return self.view
+
+    @property
+    def wants_valid(self) -> bool:
+        """Whether the agent reads the valid-action list (computed only when it does)."""
+        return self.agent.needs_valid_actions
+
+    @property
+    def wants_gold(self) -> bool:
+        """Whether the agent reads the episode's gold path (the oracle)."""
+        return self.agent.needs_gold_path
+
 
 @dataclass(frozen=True)
 class _Closed:
@@ -109,13 +125,48 @@ class _Closed:
     again: Retry | None
 
 
+@dataclass
+class _Run:
+    """The state of one :meth:`Evaluator.run` call."""
+
+    todo: deque[tuple[str, int]]  # episodes not started yet
+    summary: RunSummary
+    bar: EvalProgress
+    scores: list[int]  # finished episodes' scores (earlier runs' too), for the bar's mean
+    decisions: Decisions
+    running: dict[int, _Episode] = field(default_factory=dict)  # by pool slot
+
+    @property
+    def stopped(self) -> bool:
+        """Whether a budget stopped the run: no episode, step or trial starts any more."""
+        return self.summary.stopped is not None
+
+    def drop(self, index: int) -> None:
+        """Let the episode in slot ``index`` go unrecorded (a stopped run; a rerun plays it)."""
+        del self.running[index]
+
+    def show(self, *, force: bool = False) -> None:
+        self.bar.show(self.scores, self.summary.errors, force=force)
+
+    def close(self) -> None:
+        """Let go of the decision threads; show the last figures and close the bar."""
+        self.decisions.close()
+        self.show(force=True)
+        self.bar.close()
+
+
 class Evaluator:
     """Runs ``(task_id, variation)`` episodes of one agent and appends them to the log.
 
     One episode per pool slot is in flight. An episode alternates between the simulator
     (a load or a step in its slot) and its agent (``act``, or ``retry`` at a trial's end,
     on a thread of :class:`Decisions`), so while one waits on its LLM the others step.
+    Each episode's agent says what its episodes need (``needs_valid_actions``,
+    ``needs_gold_path``); an episode whose agent or simulator fails, in any phase, is
+    recorded as an error and the others go on (:meth:`_fail`).
     """
+
+    _run: _Run  # the run in progress (set by :meth:`run`)
 
     def __init__(
         self,
@@ -141,61 +192,57 @@ class Evaluator:
         self.on_episode = on_episode
         self.progress = progress
         self._done = done  # finished episodes known elsewhere (other shards); else the log's
-        probe = make_agent()
-        self._want_valid = probe.needs_valid_actions
-        self._want_gold = probe.needs_gold_path
 
     def run(self, episodes: Sequence[tuple[str, int]]) -> RunSummary:
-        summary = RunSummary(planned=len(episodes))
         start = time.perf_counter()
+        run = self._run = self._plan(episodes)
+        try:
+            while run.todo or run.running:
+                if not run.stopped:
+                    self._start()
+                if not run.running:
+                    break
+                ready = self._advance()
+                for index, job in run.decisions.collect():
+                    self._decided(index, job)
+                self._decide(ready)
+                run.show()
+        finally:
+            run.close()
+        run.summary.seconds = time.perf_counter() - start
+        return run.summary
+
+    def _plan(self, episodes: Sequence[tuple[str, int]]) -> _Run:
+        """The run's state: the episodes not finished yet, the finished ones' scores."""
         done = self.log.finished() if self._done is None else self._done
-        todo = deque(e for e in episodes if (*e, self.agent_name, self.config_hash) not in done)
-        summary.skipped = summary.planned - len(todo)
-        scores = [done[k].score for k in done if k[2:] == (self.agent_name, self.config_hash)]
+        ours = (self.agent_name, self.config_hash)
+        todo = deque(e for e in episodes if (*e, *ours) not in done)
+        summary = RunSummary(planned=len(episodes), skipped=len(episodes) - len(todo))
+        scores = [record.score for key, record in done.items() if key[2:] == ours]
         bar = EvalProgress(total=summary.planned, done=summary.skipped, agent=self.agent_name,
                            enabled=self.progress)  # fmt: skip
-        self._run = _RunState(summary, bar, scores, Decisions(self.pool.slots))
-        running: dict[int, _Episode] = {}
-        try:
-            while todo or running:
-                if summary.stopped is None:
-                    self._start(todo, running)
-                if not running:
-                    break
-                ready = self._advance(running)
-                for index, job in self._run.decisions.collect():
-                    self._decided(index, running.pop(index), job, running)
-                if summary.stopped is None:
-                    self._decide(ready, running)
-                else:
-                    for index, _ in ready:  # a stopped run lets its episodes go unrecorded
-                        del running[index]
-                bar.show(scores, summary.errors)
-        finally:
-            self._run.decisions.close()
-            bar.show(scores, summary.errors, force=True)
-            bar.close()
-        summary.seconds = time.perf_counter() - start
-        return summary
+        return _Run(todo, summary, bar, scores, Decisions(self.pool.slots))
 
     # -- the loop's phases -------------------------------------------------------------
 
-    def _start(self, todo: deque, running: dict[int, _Episode]) -> None:
+    def _start(self) -> None:
+        run = self._run
         for index in self.pool.idle():
-            if index in running or not todo:
+            if index in run.running or not run.todo:
                 continue
-            task_id, variation = todo.popleft()
-            running[index] = _Episode(task_id, variation, self.make_agent())
-            self._load(index, running[index])
+            task_id, variation = run.todo.popleft()
+            run.running[index] = _Episode(task_id, variation, self.make_agent())
+            self._load(index)
 
-    def _load(self, index: int, episode: _Episode) -> None:
+    def _load(self, index: int) -> None:
+        episode = self._run.running[index]
         spec = EpisodeSpec(
             episode.task_id,
             episode.variation,
             self.settings.simplifications,
             self.settings.move_limit_for(episode.task_id),
-            gold_path=self._want_gold,
-            want_valid=self._want_valid,
+            gold_path=episode.wants_gold,
+            want_valid=episode.wants_valid,
         )
         self.pool.submit(index, (episode.task_id, episode.variation), start_episode, spec)
 
@@ -213,122 +260,112 @@ class Evaluator:
             finished += self.pool.gather()
         return finished
 
-    def _advance(self, running: dict[int, _Episode]) -> list[tuple[int, _Episode]]:
-        """Take in the simulator results; return the episodes ready for a decision."""
-        summary = self._run.summary
+    def _advance(self) -> list[int]:
+        """Take in the simulator results; return the slots whose episode awaits a decision."""
+        run = self._run
         ready = []
         for index, result in self._wait():
-            episode = running[index]
-            if not result.ok:
-                self._finish(running.pop(index), error=result.error)
+            episode = run.running[index]
+            if result.error is not None:
+                self._fail(index, result.error)
                 continue
             view = result.value
-            summary.timings["simulator"] += view.simulator_s
-            summary.timings["valid_actions"] += view.valid_s
+            run.summary.timings["simulator"] += view.simulator_s
+            run.summary.timings["valid_actions"] += view.valid_s
             if episode.view is None:
-                task = get_task(episode.task_id)
-                info = EpisodeInfo(
-                    task,
-                    episode.variation,
-                    view.task_description,
-                    episode_seed(task, episode.variation),
-                )
                 try:
-                    episode.agent.reset(info, view)
-                except Exception:
-                    self._finish(running.pop(index), error=traceback.format_exc(limit=6))
+                    episode.agent.reset(_info(episode, view), view)
+                except Exception as err:
+                    self._fail(index, err)
                     continue
             else:
                 episode.steps.append(_step_log(episode, view))
-                summary.steps += 1
+                run.summary.steps += 1
             episode.view = view
             trial_steps = len(episode.steps) - episode.trial_start
             if not view.done and trial_steps < self.settings.limit_for(episode.task_id):
-                ready.append((index, episode))
+                ready.append(index)
             else:
-                self._end_trial(index, running.pop(index), running)
+                self._end_trial(index)
         return ready
 
-    def _end_trial(self, index: int, episode: _Episode, running: dict[int, _Episode]) -> None:
+    def _end_trial(self, index: int) -> None:
         """The trial is over: ask a retrying agent for another trial, or finish."""
-        if getattr(episode.agent, "retry", None) is None:
-            self._finish(episode)
-        elif self._run.summary.stopped is None:
-            running[index] = episode
-            self._run.decisions.submit(index, self._close_trial, episode)
+        run = self._run
+        episode = run.running[index]
+        retry = getattr(episode.agent, "retry", None)  # agents playing several trials
+        if retry is None:
+            self._finish(index)
+        elif run.stopped:
+            run.drop(index)
+        else:
+            run.decisions.submit(index, _close_trial, episode, retry)
 
-    def _close_trial(self, episode: _Episode) -> _Closed:
-        """(On a decision thread.) A retrying agent's verdict on the trial that ended."""
-        steps = episode.steps[episode.trial_start :]
-        score = final_score([s.score for s in steps])
-        again = episode.agent.retry(score)
-        calls, info = (again.llm_calls, dict(again.info)) if again else ((), {})
-        if episode.end_reason is not None:
-            info["end_episode"] = episode.end_reason
-        calls = (*episode.end_calls, *calls)
-        episode.trials.append(TrialRecord(score, len(steps), calls, info))
-        episode.end_reason, episode.end_calls = None, ()
-        return _Closed(again)
-
-    def _decide(self, ready: list[tuple[int, _Episode]], running: dict[int, _Episode]) -> None:
-        """Observe, rank every Swift context in one batch, then hand out the ``act`` calls."""
+    def _decide(self, ready: list[int]) -> None:
+        """Observe, rank every Swift context in one batch, then hand out the ``act`` calls
+        (a stopped run lets the ready episodes go instead)."""
+        run = self._run
         contexts = {}
-        for index, episode in list(ready):
+        for index in ready:
+            if run.stopped:
+                break
+            episode = run.running[index]
             try:
-                context = episode.agent.observe(episode.view)
-            except Exception:
-                self._finish(running.pop(index), error=traceback.format_exc(limit=6))
-                ready.remove((index, episode))
+                context = episode.agent.observe(episode.loaded)
+            except Exception as err:
+                self._fail(index, err)
                 continue
             if context is not None:
                 contexts[index] = context
+        ready = [index for index in ready if index in run.running]
+        if run.stopped:
+            for index in ready:
+                run.drop(index)
+            return
         start = time.perf_counter()
         candidates = self._propose(contexts)
-        self._run.summary.timings["swift"] += time.perf_counter() - start
-        for index, episode in ready:
+        run.summary.timings["swift"] += time.perf_counter() - start
+        for index in ready:
+            episode = run.running[index]
             episode.candidates = tuple(candidates.get(index) or ())
-            self._run.decisions.submit(index, _timed_act, episode, candidates.get(index))
+            run.decisions.submit(index, _timed_act, episode, candidates.get(index))
 
-    def _decided(self, index: int, episode: _Episode, job: Future, running: dict) -> None:
+    def _decided(self, index: int, job: Future) -> None:
         """A decision thread came back: step, reload for another trial, or finish."""
-        summary = self._run.summary
+        run = self._run
+        episode = run.running[index]
         try:
             outcome = job.result()
-        except BudgetExceeded as err:
-            if summary.stopped is None:
-                summary.stopped = str(err)
-                log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
-            self._finish(episode, error=f"BudgetExceeded: {err}")  # retried by a rerun
-            return
-        except Exception:
-            self._finish(episode, error=_format(job.exception()))
+        except Exception as err:
+            self._fail(index, err)
             return
         if isinstance(outcome, _Closed):
             if outcome.again is None:
-                self._finish(episode)
-            elif summary.stopped is None:
+                self._finish(index)
+            elif run.stopped:
+                run.drop(index)
+            else:
                 episode.trial_start, episode.view = len(episode.steps), None
-                running[index] = episode
-                self._load(index, episode)
+                self._load(index)
             return
         decision, seconds = outcome
-        summary.timings["agent"] += seconds
-        if summary.stopped is not None:
+        run.summary.timings["agent"] += seconds
+        if run.stopped:
+            run.drop(index)
             return
         if decision.end_episode is not None:
             episode.end_reason, episode.end_calls = decision.end_episode, decision.llm_calls
-            self._end_trial(index, episode, running)
+            self._end_trial(index)
             return
         episode.decision = decision
         episode.executed = (
-            ground_go_to(decision.action, episode.view)
+            ground_go_to(decision.action, episode.loaded)
             if self.settings.go_to_as_teleport
             else decision.action
         )
         request = StepRequest(
-            episode.executed, self.settings.resolve_ambiguity, want_valid=self._want_valid
+            episode.executed, self.settings.resolve_ambiguity, want_valid=episode.wants_valid
         )
-        running[index] = episode
         self.pool.submit(index, (episode.task_id, episode.variation), take_step, request)
 
     def _propose(self, contexts: dict[int, str]) -> dict[int, list[str]]:
@@ -339,8 +376,49 @@ class Evaluator:
         ranked = self.policy.propose(list(contexts.values()), self.settings.swift_candidates)
         return dict(zip(contexts, ranked, strict=True))
 
-    def _finish(self, episode: _Episode, *, error: str | None = None) -> None:
+    # -- an episode's end ----------------------------------------------------------------
+
+    def _finish(self, index: int) -> None:
+        """Record the episode in slot ``index`` as played out, and drop it."""
+        record = self._record(index, error=None)
         summary = self._run.summary
+        summary.finished += 1
+        summary.tokens += record.tokens
+        self._run.scores.append(record.score)
+        self._announce(record)
+
+    def _fail(self, index: int, failure: str | Exception) -> None:
+        """Record the episode in slot ``index`` as an error (a rerun plays it again) and
+        drop it; the other episodes go on. From every phase: the simulator's error text,
+        or what the agent raised (an exhausted budget also stops the run: :meth:`_stop`)."""
+        if isinstance(failure, BudgetExceeded):
+            self._stop(failure)
+            error = f"BudgetExceeded: {failure}"
+        elif isinstance(failure, Exception):
+            error = "".join(traceback.format_exception(failure, limit=6))
+        else:
+            error = failure
+        record = self._record(index, error=error)
+        self._run.summary.errors += 1
+        log.warning(
+            "episode %s/%s failed (retried on the next run): %s",
+            record.task_id,
+            record.variation,
+            error.strip().splitlines()[-1],
+        )
+        self._announce(record)
+
+    def _stop(self, err: BudgetExceeded) -> None:
+        """The first exhausted budget stops the run: finished episodes stay saved, the
+        running ones go unrecorded, and a rerun resumes."""
+        summary = self._run.summary
+        if summary.stopped is None:
+            summary.stopped = str(err)
+            log.warning("stopping: %s (finished episodes are saved; rerun to resume)", err)
+
+    def _record(self, index: int, *, error: str | None) -> EpisodeRecord:
+        """Drop the episode in slot ``index`` and append its record to the log."""
+        episode = self._run.running.pop(index)
         scores_seen = [s.score for s in episode.steps]
         trial_scores = [t.score for t in episode.trials]
         record = EpisodeRecord(
@@ -358,47 +436,45 @@ class Evaluator:
             end_calls=() if episode.trials else tuple(episode.end_calls),
         )
         self.log.append(record)
-        if error:
-            summary.errors += 1
-            log.warning(
-                "episode %s/%s failed (retried on the next run): %s",
-                episode.task_id,
-                episode.variation,
-                error.strip().splitlines()[-1],
-            )
-        else:
-            summary.finished += 1
-            summary.tokens += record.tokens
-            self._run.scores.append(record.score)
+        return record
+
+    def _announce(self, record: EpisodeRecord) -> None:
         if self.on_episode is not None:
             self.on_episode(record)
         self._run.bar.episode_done()
 
 
-@dataclass
-class _RunState:
-    """What one :meth:`Evaluator.run` call accumulates."""
+def _info(episode: _Episode, view: EnvView) -> EpisodeInfo:
+    """What the agent is reset with for the episode ``view`` opens."""
+    task = get_task(episode.task_id)
+    seed = episode_seed(task, episode.variation)
+    return EpisodeInfo(task, episode.variation, view.task_description, seed)
 
-    summary: RunSummary
-    bar: EvalProgress
-    scores: list[int]
-    decisions: Decisions
+
+def _close_trial(episode: _Episode, retry: Callable[[int], Retry | None]) -> _Closed:
+    """(On a decision thread.) A retrying agent's verdict on the trial that ended."""
+    steps = episode.steps[episode.trial_start :]
+    score = final_score([s.score for s in steps])
+    again = retry(score)
+    calls, info = (again.llm_calls, dict(again.info)) if again else ((), {})
+    if episode.end_reason is not None:
+        info["end_episode"] = episode.end_reason
+    calls = (*episode.end_calls, *calls)
+    episode.trials.append(TrialRecord(score, len(steps), calls, info))
+    episode.end_reason, episode.end_calls = None, ()
+    return _Closed(again)
 
 
 def _timed_act(episode: _Episode, candidates: list[str] | None) -> tuple[Decision, float]:
     """(On a decision thread.) The agent's decision and the seconds it took."""
     start = time.perf_counter()
-    decision = episode.agent.act(episode.view, candidates)
+    decision = episode.agent.act(episode.loaded, candidates)
     return decision, time.perf_counter() - start
-
-
-def _format(err: BaseException | None) -> str:
-    """An exception raised on a decision thread, as the loop would have printed it."""
-    return "".join(traceback.format_exception(err, limit=6))
 
 
 def _step_log(episode: _Episode, view: EnvView) -> StepLog:
     decision = episode.decision
+    assert decision is not None, "a step follows a decision"
     return StepLog(
         action=decision.action,
         executed=episode.executed,
