@@ -7,7 +7,7 @@ from collections.abc import Sequence
 
 from swiftsage.agents.base import Decision, EpisodeInfo, Retry
 from swiftsage.env import EnvPool
-from swiftsage.evaluate.episode import EnvView
+from swiftsage.env.view import EnvView
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
 from swiftsage.evaluate.runner import EvalSettings, Evaluator
 from swiftsage.llm.errors import BudgetExceeded
