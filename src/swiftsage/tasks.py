@@ -13,6 +13,7 @@ from typing import Literal
 from swiftsage.errors import ConfigError
 
 LengthClass = Literal["S", "M", "L"]
+_LENGTH_CLASSES: dict[str, LengthClass] = {"S": "S", "M": "M", "L": "L"}
 
 
 class UnknownTaskError(ConfigError, KeyError):
@@ -78,7 +79,7 @@ def _parse(row: str) -> TaskSpec:
         cell.strip() for cell in row.split("|")
     )
     return TaskSpec(
-        task_id, sw_name, topic, title, cls, float(length), int(train), int(dev), int(test),
+        task_id, sw_name, topic, title, _LENGTH_CLASSES[cls], float(length), int(train), int(dev), int(test),
         int(examples),
     )  # fmt: skip
 

@@ -61,12 +61,13 @@ class TrajectoryDemos(TaskDemos[Demo]):
         """``trajectory`` as turns: actions with observations (and thoughts, with a writer)."""
         chars = self.cfg.observation_chars
         turns: list[Turn] = []
-        segments = self.writer.segments(trajectory.steps) if self.writer else []
+        writer = self.writer
+        segments = writer.segments(trajectory.steps) if writer else []
         groups: list[tuple[str, Sequence[StepRecord]]] = [("", trajectory.steps)]
-        if segments:
+        if writer and segments:
             groups = [
-                (self.writer.plan_thought(segments) if i == 0 else
-                 self.writer.next_thought(segments, i), s.steps)
+                (writer.plan_thought(segments) if i == 0 else
+                 writer.next_thought(segments, i), s.steps)
                 for i, s in enumerate(segments)
             ]  # fmt: skip
         for thought, steps in groups:

@@ -71,6 +71,12 @@ def cut_demos(demos: Sequence[Any], dropped: int) -> list[Any]:
     return kept
 
 
+def _context_tokens(length: Any) -> int:
+    """The LLM's window of a ``prompt.length`` config, or the released fallback."""
+    window = length.context_tokens
+    return length.unknown_context_tokens if window is None else window
+
+
 class PromptWindow:
     """One episode's cuts of the act prompt; no cut at all without a ``length`` config."""
 
@@ -82,17 +88,13 @@ class PromptWindow:
     def reset(self) -> None:
         self.example_cut = self.episode_cut = 0
 
-    @property
-    def context_tokens(self) -> int:
-        window = self.length.context_tokens
-        return self.length.unknown_context_tokens if window is None else window
-
     def render(self, render: Render, turns: tuple[int, int]) -> str:
         """The act prompt, cut (for good) until it fits."""
-        if self.length is None:
+        length = self.length
+        if length is None:
             return render(0, 0)
-        budget = self.context_tokens - self.length.reserve_tokens
-        count = token_counter(self.length.tokenizer)
+        budget = _context_tokens(length) - length.reserve_tokens
+        count = token_counter(length.tokenizer)
         start = (self.example_cut, self.episode_cut)
         self.example_cut, self.episode_cut, text = fit(render, turns, start, budget, count)
         return text
@@ -100,9 +102,10 @@ class PromptWindow:
     def render_once(self, render: Callable[[int], str], turns: int, reserve: int) -> str:
         """A prompt over the episode's turns from the current cut on, cut further only for
         itself (the reflection prompt): ``render`` takes the extra turns dropped."""
-        if self.length is None:
+        length = self.length
+        if length is None:
             return render(0)
-        budget = self.context_tokens - reserve
-        count = token_counter(self.length.tokenizer)
+        budget = _context_tokens(length) - reserve
+        count = token_counter(length.tokenizer)
         _, _, text = fit(lambda _e, g: render(g), (0, turns), (0, 0), budget, count)
         return text

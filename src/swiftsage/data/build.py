@@ -67,8 +67,10 @@ def build_dataset(
         for v in variations
     }
     splits = list(dict.fromkeys(split for by_split in selection.values() for split in by_split))
-    rows = {split: {column: [] for column in COLUMNS} for split in splits}
-    stats = {}
+    rows: dict[str, dict[str, list[object]]] = {
+        split: {column: [] for column in COLUMNS} for split in splits
+    }
+    stats: dict[str, TaskStats] = {}
     for task_id in selection:
         spec = get_task(task_id)
         stats[task_id] = TaskStats(

@@ -6,9 +6,11 @@ import errno
 import json
 import logging
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
+from typing import cast
 
 from tqdm.auto import tqdm
 
@@ -19,6 +21,8 @@ from swiftsage.env import EnvPool, ScienceWorldSession
 from swiftsage.tasks import TaskSpec, get_task
 
 log = logging.getLogger(__name__)
+
+GoldKey = tuple[str, str, int]  # (split, task id, variation)
 
 
 @dataclass(frozen=True)
@@ -198,7 +202,7 @@ class Collector:
         report.seconds = time.perf_counter() - start
         return report
 
-    def _run(self, jobs: list, report: CollectReport) -> None:
+    def _run(self, jobs: list[tuple[GoldKey, GoldJob]], report: CollectReport) -> None:
         bar = tqdm(
             total=report.selected,
             initial=report.already_done,
@@ -211,25 +215,27 @@ class Collector:
         log_path = self.root / "collect_log.jsonl"
         try:
             for result in self._pool_().map_unordered(replay_gold, jobs):
+                key = list(cast(GoldKey, result.key))  # as submitted in ``jobs``
                 if result.ok:
+                    assert result.value is not None  # replay_gold always returns one
                     trajectory, timing = result.value
-                    self._write(lambda t=trajectory: self.store.append(t))
+                    self._write(partial(self.store.append, trajectory))
                     entry = {
-                        "key": list(result.key),
+                        "key": key,
                         **asdict(timing),
                         "attempts": trajectory.attempts,
                     }
-                    self._write(lambda e=entry: jsonl.append_line(log_path, e))
+                    self._write(partial(jsonl.append_line, log_path, entry))
                     report.collected += 1
                     steps += timing.steps
                 else:
-                    error = {
-                        "key": list(result.key),
+                    error: dict[str, object] = {
+                        "key": key,
                         "error": result.error,
                         "attempts": result.attempts,
                     }
                     report.errors.append(error)
-                    self._write(lambda e=error: jsonl.append_line(self.root / "errors.jsonl", e))
+                    self._write(partial(jsonl.append_line, self.root / "errors.jsonl", error))
                 bar.update(1)
                 bar.set_postfix(
                     steps_per_s=f"{steps / (time.perf_counter() - begun):.0f}",
@@ -239,7 +245,7 @@ class Collector:
         finally:
             bar.close()
 
-    def _write(self, write) -> None:
+    def _write(self, write: Callable[[], object]) -> None:
         try:
             write()
         except OSError as err:

@@ -17,7 +17,7 @@ The same functions format training examples (from oracle trajectories) and live 
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
@@ -28,11 +28,16 @@ from swiftsage.errors import ConfigError
 class ExecutedStep(Protocol):
     """What a formatter reads from a step (``look``/``inventory``: before the action)."""
 
-    action: str
-    observation: str
-    score: int
-    look: str
-    inventory: str
+    @property
+    def action(self) -> str: ...
+    @property
+    def observation(self) -> str: ...
+    @property
+    def score(self) -> int: ...
+    @property
+    def look(self) -> str: ...
+    @property
+    def inventory(self) -> str: ...
 
 
 @dataclass(frozen=True)
@@ -87,7 +92,8 @@ def percent(fraction: float) -> int:
 
 
 class Formatter(Protocol):
-    k: int
+    @property
+    def k(self) -> int: ...
 
     def context(
         self, task: str, prefix: Sequence[ExecutedStep], look: str, inventory: str
@@ -168,9 +174,12 @@ def make_formatter(data_format: DataFormat | str, k: int) -> Formatter:
     """The formatter for ``data.format`` with a window of ``k`` history entries."""
     if k < 1:
         raise ConfigError(f"data.k must be >= 1, got {k}")
-    formats = {DataFormat.v4: V4Formatter, DataFormat.readable: ReadableFormatter}
+    formats: dict[DataFormat, Callable[[int], Formatter]] = {
+        DataFormat.v4: V4Formatter,
+        DataFormat.readable: ReadableFormatter,
+    }
     try:
-        return formats[DataFormat(data_format)](k=k)
+        return formats[DataFormat(data_format)](k)
     except ValueError:
         valid = ", ".join(f.value for f in DataFormat)
         raise ConfigError(f"unknown data.format {data_format!r}; choose from {valid}") from None

@@ -20,6 +20,7 @@ from swiftsage.env import EnvPool, JvmOptions, validate_simplifications
 from swiftsage.env.session import DETERMINISTIC_RULES
 from swiftsage.errors import ConfigError
 from swiftsage.hashing import config_hash
+from swiftsage.mappings import to_dict
 from swiftsage.tasks import resolve_tasks
 
 log = logging.getLogger(__name__)
@@ -48,7 +49,7 @@ def trajectory_store_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> 
 
 def dataset_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> Path:
     """``artifacts/data/<hash>``, the hash covering everything that shapes the examples."""
-    key = OmegaConf.to_container(data, resolve=True, enum_to_str=True)
+    key = to_dict(data, resolve=True, enum_to_str=True)
     key.pop("name")
     key["tasks"] = [t.task_id for t in resolve_tasks(data.tasks)]
     key["trajectories"] = trajectory_store_dir(artifacts, data, env).name

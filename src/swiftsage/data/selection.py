@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Protocol, TypeVar
 
 from swiftsage.errors import ConfigError
 from swiftsage.tasks import TaskSpec
@@ -14,7 +14,11 @@ SPLITS = ("train", "dev", "test")
 
 
 class HasAction(Protocol):
-    action: str
+    @property
+    def action(self) -> str: ...
+
+
+StepT = TypeVar("StepT", bound=HasAction)
 
 
 @dataclass(frozen=True)
@@ -27,7 +31,7 @@ class StepFilter:
     def keeps(self, action: str) -> bool:
         return action not in self.drop_actions and not action.startswith(self.drop_action_prefixes)
 
-    def __call__(self, steps: Sequence[HasAction]) -> list[HasAction]:
+    def __call__(self, steps: Sequence[StepT]) -> list[StepT]:
         return [step for step in steps if self.keeps(step.action)]
 
 

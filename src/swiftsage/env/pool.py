@@ -287,19 +287,19 @@ class EnvPool:
         return [(index, result) for index, result, _ in self._receive(wake)]
 
     def _receive(self, wake: int | None = None) -> list[tuple[int, JobResult, Any]]:
-        busy = {w.conn: w for w in self._workers if w.running is not None}
+        busy = {w.conn: (w, w.running) for w in self._workers if w.running is not None}
         if not busy:
             return []
         finished = []
         for conn in wait([*busy, *(() if wake is None else (wake,))]):
             if conn == wake:
                 continue
-            worker = busy[conn]
+            worker, world = busy[conn]
             position = self._workers.index(worker)
-            world, worker.running = worker.running, None
+            worker.running = None
             key, payload, attempts = worker.jobs.pop(world)
             try:
-                status, detail = conn.recv()
+                status, detail = worker.conn.recv()
             except (EOFError, OSError):
                 status, detail = "died", "the worker process exited"
                 worker = self._replace(worker)

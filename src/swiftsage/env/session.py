@@ -151,7 +151,10 @@ class _SharedJvm:
 
     def __init__(self, gateway: Any, deterministic: bool) -> None:
         self.gateway = gateway
-        self.random_module = self.random_slot = self.search_paths = None
+        # JVM proxies, set only for a deterministic JVM
+        self.random_module: Any = None
+        self.random_slot: Any = None
+        self.search_paths: Any = None
         self.active: ScienceWorldSession | None = None
         if deterministic:
             jvm = gateway.jvm
@@ -178,11 +181,11 @@ class ScienceWorldSession:
     def __init__(
         self, options: JvmOptions | None = None, *, host: ScienceWorldSession | None = None
     ) -> None:
-        self.options = host.options if host is not None else options or JvmOptions()
-        self._gateway = None
-        self._server = None
-        self._shared: _SharedJvm | None = None
-        self._random = None  # this world's generator (deterministic sessions, once loaded)
+        self.options: JvmOptions = host.options if host is not None else options or JvmOptions()
+        self._gateway: Any = None  # py4j's JavaGateway while the JVM is open
+        self._server: Any = None  # this world's simulator interface (a JVM proxy)
+        self._shared: _SharedJvm  # set by _start or _join
+        self._random: Any = None  # this world's generator (deterministic sessions, once loaded)
         self._owns_jvm = host is None
         self._triggers: dict[str, tuple[Trigger, ...]] = {}  # by simplifications in use
         self._scala: tuple[Any, Any] | None = None  # Scala classes used to fetch strings

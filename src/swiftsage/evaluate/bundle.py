@@ -25,6 +25,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.provenance import current_versions, read_provenance
 from swiftsage.evaluate.records import EpisodeRecord, finished_by_key, run_records
 from swiftsage.llm.cache import ResponseCache
+from swiftsage.mappings import as_mapping, load_mapping
 
 BUNDLE_FORMAT = 1
 MANIFEST = "manifest.json"
@@ -41,7 +42,7 @@ class BundleError(ConfigError):
 def recorded_calls(record: EpisodeRecord) -> Iterator[tuple[int, int, dict[str, Any]]]:
     """``(step, call, record)`` of every LLM call of an episode, steps counted from 1;
     a trial's closing calls (a reflection) count with its last step."""
-    ends = {}
+    ends: dict[int, list[dict[str, Any]]] = {}
     position = 0
     for trial in record.trials:
         position += trial.steps
@@ -110,7 +111,7 @@ def write_bundle(folder: Path, out: Path) -> Manifest:
     folder = Path(folder)
     if not (folder / CONFIG).is_file():
         raise BundleError(f"{folder} is not an evaluation run folder (no {CONFIG})")
-    cfg = OmegaConf.load(folder / CONFIG)
+    cfg = load_mapping(folder / CONFIG)
     records = list(finished_by_key(run_records(folder)).values())
     if not records:
         raise BundleError(f"{folder} has no finished episodes to bundle")
@@ -165,6 +166,14 @@ class Bundle:
     demo_shards: dict[str, bytes]
 
 
+def _read(tar: tarfile.TarFile, member: tarfile.TarInfo) -> bytes:
+    """A regular file's bytes."""
+    handle = tar.extractfile(member)
+    if handle is None:  # only for members that are not regular files or links
+        raise tarfile.TarError(f"{member.name} cannot be read as a file")
+    return handle.read()
+
+
 def read_bundle(path: Path) -> Bundle:
     """Read and check a bundle; a truncated, damaged or too new one fails here, naming why."""
     path = Path(path)
@@ -172,7 +181,7 @@ def read_bundle(path: Path) -> Bundle:
         raise BundleError(f"no bundle at {path}")
     try:
         with tarfile.open(path, "r:gz") as tar:
-            files = {m.name: tar.extractfile(m).read() for m in tar.getmembers() if m.isfile()}
+            files = {m.name: _read(tar, m) for m in tar.getmembers() if m.isfile()}
     except (tarfile.TarError, EOFError, OSError, zlib.error) as err:
         raise BundleError(f"bundle {path} is truncated or damaged: {err}") from err
     absent = [name for name in (MANIFEST, CONFIG, EPISODES, RESPONSES) if name not in files]
@@ -202,5 +211,5 @@ def read_bundle(path: Path) -> Bundle:
         for name, data in files.items()
         if name.startswith(prefix)
     }
-    config = OmegaConf.create(files[CONFIG].decode())
+    config = as_mapping(OmegaConf.create(files[CONFIG].decode()), f"{CONFIG} of bundle {path}")
     return Bundle(manifest, config, records, responses, shards)

@@ -23,6 +23,7 @@ from swiftsage.evaluate.metrics import (
 )
 from swiftsage.evaluate.records import CONFIG_FILE, EpisodeRecord, finished_by_key, run_records
 from swiftsage.evaluate.results import DEFAULT_BOOTSTRAP, Results, side_by_side, summarize
+from swiftsage.mappings import load_mapping, to_dict
 from swiftsage.tasks import TASK_IDS
 
 # settings that say where or how verbosely a run ran, never what it measured
@@ -90,7 +91,7 @@ def load_runs(
     """The runs in ``folders`` that have finished episodes, labelled against each other."""
     loaded = []
     for folder in folders:
-        config = OmegaConf.to_container(OmegaConf.load(Path(folder) / CONFIG_FILE))
+        config = to_dict(load_mapping(Path(folder) / CONFIG_FILE))
         records = list(finished_by_key(run_records(folder)).values())
         if records:
             loaded.append((Path(folder), config, records))

@@ -98,17 +98,19 @@ def _mean(values: Iterable[float | None]) -> float | None:
 
 
 def _mean_row(name: str, rows: Sequence[Row]) -> Row:
-    """A group's value is the mean of its tasks' values, as in the paper."""
+    """A group's value is the mean of its tasks' values, as in the paper (``rows``: not empty;
+    optional values: the mean of those present)."""
+    mean = statistics.mean
     return Row(
         name=name, length_class="", episodes=sum(r.episodes for r in rows),
-        score=_mean(r.score for r in rows), paper=_mean(r.paper for r in rows),
-        actions=_mean(r.actions for r in rows),
-        tokens_per_action=_mean(r.tokens_per_action for r in rows),
-        score_per_action=_mean(r.score_per_action for r in rows),
-        sage_calls=_mean(r.sage_calls for r in rows),
+        score=mean(r.score for r in rows), paper=_mean(r.paper for r in rows),
+        actions=mean(r.actions for r in rows),
+        tokens_per_action=mean(r.tokens_per_action for r in rows),
+        score_per_action=mean(r.score_per_action for r in rows),
+        sage_calls=mean(r.sage_calls for r in rows),
         buffer_length=_mean(r.buffer_length for r in rows),
-        other_score=_mean(r.other_score for r in rows), success=_mean(r.success for r in rows),
-        max_score=_mean(r.max_score for r in rows), fatal=_mean(r.fatal for r in rows),
+        other_score=mean(r.other_score for r in rows), success=mean(r.success for r in rows),
+        max_score=mean(r.max_score for r in rows), fatal=mean(r.fatal for r in rows),
         steps_to_success=_mean(r.steps_to_success for r in rows),
     )  # fmt: skip
 

@@ -82,6 +82,13 @@ def sweep_markdown(points: list[SweepPoint]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _score_interval(row: Row) -> tuple[float, float]:
+    """``row``'s score interval, which ``summarize`` gives every group row."""
+    if row.score_low is None or row.score_high is None:
+        raise ValueError(f"the {row.name!r} row has no score interval")
+    return row.score_low, row.score_high
+
+
 def sweep_plot(points: list[SweepPoint], path: Path) -> Path:
     """Overall score with its interval against the swept value(s)."""
     import matplotlib
@@ -91,15 +98,17 @@ def sweep_plot(points: list[SweepPoint], path: Path) -> Path:
 
     names = [", ".join(f"{k}={v}" for k, v in p.values.items()) or p.label for p in points]
     keys = list(points[0].values)
+    xs: list[Any] | None
     try:
-        xs: list[Any] = [float(p.values[keys[0]]) for p in points] if len(keys) == 1 else None
+        xs = [float(p.values[keys[0]]) for p in points] if len(keys) == 1 else None
     except ValueError:
         xs = None
     positions = xs if xs is not None else list(range(len(points)))
     scores = [p.overall.score for p in points]
+    intervals = [_score_interval(p.overall) for p in points]
     errors = [
-        [s - p.overall.score_low for s, p in zip(scores, points, strict=True)],
-        [p.overall.score_high - s for s, p in zip(scores, points, strict=True)],
+        [s - low for s, (low, _) in zip(scores, intervals, strict=True)],
+        [high - s for s, (_, high) in zip(scores, intervals, strict=True)],
     ]
     fig, ax = plt.subplots(figsize=(max(4.0, 1.2 * len(points)), 3.2))
     ax.errorbar(positions, scores, yerr=errors, fmt="o-", capsize=4)
@@ -148,7 +157,8 @@ class SweepSummary(Callback):
             dir=str(sweep_dir), tags=[*(settings.get("tags") or []), "sweep"],
             reinit="finish_previous",
         )  # fmt: skip
-        columns = [*keys, "run", "episodes", "score", "score_low", "score_high", "success"]
+        heads = ("run", "episodes", "score", "score_low", "score_high", "success")
+        columns: list[str | int] = [*keys, *heads]  # wandb's annotation: a list of str | int
         data = [
             [*(p.values[k] for k in keys), p.label, p.overall.episodes, p.overall.score,
              p.overall.score_low, p.overall.score_high, p.overall.success]

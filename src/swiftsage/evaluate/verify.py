@@ -27,6 +27,7 @@ from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, finished_by_ke
 from swiftsage.evaluate.runner import Evaluator
 from swiftsage.evaluate.session import settings_from
 from swiftsage.llm.cache import CachedResponse, ResponseCache
+from swiftsage.mappings import to_dict
 
 log = logging.getLogger(__name__)
 
@@ -171,7 +172,7 @@ class VerifyReport:
 
 def prepare_replay(bundle: Bundle, workdir: Path, num_workers: int) -> DictConfig:
     """The bundle's config pointed at ``workdir``: its cache, its demonstrations, offline."""
-    cfg = OmegaConf.create(OmegaConf.to_container(bundle.config))
+    cfg = OmegaConf.create(to_dict(bundle.config))
     cfg.paths.artifacts = str(workdir / "artifacts")
     cfg.paths.outputs = str(workdir / "outputs")
     cfg.env.num_workers = num_workers

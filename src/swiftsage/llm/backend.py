@@ -79,10 +79,20 @@ def token_bound(messages: Sequence[Message], max_tokens: int) -> int:
 def _retry_after(err: Exception) -> float | None:
     """The server's ``Retry-After`` (seconds), when it sent one."""
     headers = getattr(err, "litellm_response_headers", None) or {}
+    value = headers.get("retry-after")
+    if value is None:
+        return None
     try:
-        return float(headers.get("retry-after"))
+        return float(value)
     except (TypeError, ValueError):
         return None
+
+
+def _plain_params(params: Any) -> dict[str, Any]:
+    """``llm.params`` as a plain dict, its interpolations resolved."""
+    if isinstance(params, DictConfig):
+        params = OmegaConf.to_container(params, resolve=True)
+    return dict(params)
 
 
 class LLM:
@@ -159,9 +169,7 @@ class LLM:
             temperature=cfg.temperature,
             max_tokens=cfg.max_tokens,
             timeout_s=cfg.timeout_s,
-            params=OmegaConf.to_container(cfg.params, resolve=True)
-            if isinstance(cfg.params, DictConfig)
-            else dict(cfg.params),
+            params=_plain_params(cfg.params),
             retry=RetryConfig(**cfg.retry),
             rate_limit=RateLimitConfig(**cfg.rate_limit),
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
@@ -178,15 +186,15 @@ class LLM:
 
     def complete(self, messages: Sequence[Message], **params: Any) -> Completion:
         """One chat completion (from the cache when possible)."""
-        messages = [dict(m) for m in messages]
+        sent = [dict(m) for m in messages]
         params = {**self.params, **params}
         key = None
         if self.cache is not None and params.get("temperature", 0) == 0 and params.get("n", 1) == 1:
-            key = cache_key(self.model, messages, params)
+            key = cache_key(self.model, sent, params)
             start = time.perf_counter()
             hit = self.cache.get(key)
             if hit is not None:
-                record = CallRecord(
+                replay = CallRecord(
                     self.model,
                     hit.prompt_tokens,
                     hit.completion_tokens,
@@ -196,18 +204,19 @@ class LLM:
                     attempts=0,
                     cache_key=key,
                 )
-                return Completion(hit.text, record)
+                return Completion(hit.text, replay)
         if self.cache_only:
             raise CacheMiss(self.model, key)
-        bound = token_bound(messages, int(params.get("max_tokens") or self.params["max_tokens"]))
+        bound = token_bound(sent, int(params.get("max_tokens") or self.params["max_tokens"]))
+        budget = self.budget
         reservation = None
-        if self.budget is not None:
-            reservation = self.budget.admit(bound, self._price_bound(messages, params))
-        record = None
+        if budget is not None:
+            reservation = budget.admit(bound, self._price_bound(sent, params))
+        record: CallRecord | None = None
         ACTIVITY.started()
         try:
             start = time.perf_counter()
-            response, attempts = self._call_with_retries(messages, params, bound)
+            response, attempts = self._call_with_retries(sent, params, bound)
             usage = getattr(response, "usage", None)
             record = CallRecord(
                 self.model,
@@ -221,8 +230,8 @@ class LLM:
             )
         finally:
             ACTIVITY.finished(record)
-            if reservation is not None:
-                self.budget.settle(reservation, record)
+            if budget is not None and reservation is not None:
+                budget.settle(reservation, record)
         if not response.choices:
             raise LLMError(f"{self.model} answered with no choices")
         text = response.choices[0].message.content or ""
@@ -235,7 +244,7 @@ class LLM:
             record.latency_s,
             attempts,
         )
-        if key is not None:
+        if key is not None and self.cache is not None:
             stored = CachedResponse(
                 text, record.prompt_tokens, record.completion_tokens, record.cost_usd
             )
@@ -308,7 +317,7 @@ class LLM:
             f"{f' with status {status}' if status else ''}: {detail}"
         )
 
-    def _price_bound(self, messages: list[dict], params: dict[str, Any]) -> float:
+    def _price_bound(self, messages: Sequence[Message], params: dict[str, Any]) -> float:
         """An upper bound on the call's price (0 for unpriced models: nothing to count)."""
         prompt = token_bound(messages, 0)
         completion = int(params.get("max_tokens") or self.params["max_tokens"])

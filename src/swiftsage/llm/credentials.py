@@ -51,16 +51,19 @@ def _secret_values() -> list[str]:
     return sorted(values, key=len, reverse=True)
 
 
-def redact_secrets(config: DictConfig | ListConfig | Mapping | list, *, resolve: bool = True):
+def redact_secrets(
+    config: DictConfig | ListConfig | Mapping | list, *, resolve: bool = True
+) -> Any:
     """A plain copy of ``config`` with secrets replaced by ``***``.
 
     Values under secret-looking keys (``api_key``, ``token``, ``password``…) are replaced,
     and so is any occurrence of a secret environment variable's value anywhere in a string
     (e.g. a key interpolated with ``${oc.env:OPENAI_API_KEY}``).
     """
+    plain: Any = config
     if isinstance(config, DictConfig | ListConfig):
-        config = OmegaConf.to_container(config, resolve=resolve, enum_to_str=True)
-    return _redact(config, _secret_values())
+        plain = OmegaConf.to_container(config, resolve=resolve, enum_to_str=True)
+    return _redact(plain, _secret_values())
 
 
 def _redact(value: Any, secrets: list[str]) -> Any:

@@ -22,6 +22,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.llm.backend import load_litellm
 
 litellm = load_litellm()
+_CustomLLM: Any = litellm.CustomLLM  # litellm is imported at run time, untyped here
 _LOCK = threading.Lock()  # one load at a time; one call (tokenize, generate) at a time
 _MODELS: dict[tuple[Path, str], tuple[Any, Any]] = {}
 
@@ -56,7 +57,7 @@ def _torch_threads(threads: int | None) -> Iterator[None]:
         torch.set_num_threads(previous)
 
 
-class GGUFChatModel(litellm.CustomLLM):
+class GGUFChatModel(_CustomLLM):
     """Chat completions from ``<package dir>/<file>``; the model loads on the first call."""
 
     def __init__(self, package: str, file: str, threads: int | None = None) -> None:

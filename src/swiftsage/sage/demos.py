@@ -139,8 +139,8 @@ class StructuredDemoBank(TaskDemos[StructuredDemo]):
             if self.cfg.go_as_teleport and action.startswith("go to "):
                 action = "teleport to " + action[len("go to ") :]
             formal = self.table.to_formal(action)
-            natural = self.recover(formal) if formal is not None else None
-            if natural is None:
+            natural = None if formal is None else self.recover(formal)
+            if formal is None or natural is None:
                 continue
             observation = condense(step.observation, self.cfg.observation_chars)
             steps.append(DemoLine("step", step.room, formal, natural, observation))

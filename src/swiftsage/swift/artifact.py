@@ -15,12 +15,13 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
 from swiftsage.data.prepare import dataset_dir
 from swiftsage.errors import ConfigError, SwiftsageError
 from swiftsage.hashing import config_hash
+from swiftsage.mappings import to_dict
 
 META_FILE = "swiftsage.json"
 # model.* settings that do not change the trained weights
@@ -72,7 +73,7 @@ def prepared_dir(cfg: DictConfig) -> Path:
 
 def swift_key(cfg: DictConfig) -> dict[str, Any]:
     """The config content that names the artifact folder."""
-    model = OmegaConf.to_container(cfg.model, resolve=True, enum_to_str=True)
+    model = to_dict(cfg.model, resolve=True, enum_to_str=True)
     for key in _UNHASHED_MODEL_KEYS:
         model.pop(key, None)
     for key in _UNHASHED_TRAIN_KEYS:

@@ -107,7 +107,8 @@ class ScratchT5:
                 "the from-scratch T5 trains its tokenizer on a prepared dataset; none was given"
             )
         tokenizer = self.tokenizer(dataset_dir)
-        config = T5Config(
+        # the typed fields omit what T5Config forwards to PreTrainedConfig (decoder_start_token_id)
+        config = T5Config(  # type: ignore[call-arg]
             vocab_size=len(tokenizer),
             d_model=self.d_model,
             d_ff=self.d_ff,

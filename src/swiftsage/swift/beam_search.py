@@ -128,7 +128,8 @@ def beam_search(
             best, best_tokens = best[staying], best_tokens[staying]
             cache.cross_attention_cache.batch_select_indices(staying)
             scores, rows, sequences = scores[staying], rows[staying], sequences[staying]
-        cache.self_attention_cache.reorder_cache(rows.flatten())
+        # transformers annotates torch.LongTensor; any int64 Tensor is what it indexes with
+        cache.self_attention_cache.reorder_cache(rows.flatten())  # type: ignore[arg-type]
         sequences = sequences.flatten(0, 1)
     return generations
 

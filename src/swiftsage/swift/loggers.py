@@ -10,9 +10,10 @@ from typing import Any
 from hydra.utils import instantiate
 from lightning.pytorch.loggers import Logger, WandbLogger
 from lightning.pytorch.utilities import rank_zero_only
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import DictConfig
 
 from swiftsage.llm.credentials import redact_secrets
+from swiftsage.mappings import to_dict
 
 log = logging.getLogger(__name__)
 
@@ -34,7 +35,7 @@ class RunLogger:
         """Instantiate ``logger/<option>``; ``upload_best`` is ours, the rest the logger's."""
         if not node or "_target_" not in node:
             return cls(None)
-        settings = OmegaConf.to_container(node, resolve=True)
+        settings = to_dict(node, resolve=True)
         upload_best = bool(settings.pop("upload_best", False))
         save_dir.mkdir(parents=True, exist_ok=True)
         return cls(instantiate(settings, save_dir=str(save_dir)), upload_best)
