@@ -17,7 +17,7 @@ from tqdm.auto import tqdm
 from swiftsage import jsonl
 from swiftsage.data.selection import SPLITS, select_variations
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
-from swiftsage.env import EnvPool, ScienceWorldSession
+from swiftsage.env import EnvPool, ScienceWorldSession, StepRecord
 from swiftsage.tasks import TaskSpec, get_task
 
 log = logging.getLogger(__name__)
@@ -60,7 +60,9 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
     """
     task = get_task(job.task_id)
     gold_s = replay_s = 0.0
-    for attempt in range(1, job.max_attempts + 1):  # noqa: B007 (read after the loop)
+    attempt = 0
+    while True:  # at least one attempt
+        attempt += 1
         start = time.perf_counter()
         session.load(
             task,
@@ -72,7 +74,7 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
         description = session.task_description()
         actions = session.gold_actions()
         generated = time.perf_counter()
-        steps = []
+        steps: list[StepRecord] = []
         for action in actions:
             steps.append(session.step(action, resolve_ambiguity=False))
             if steps[-1].score < 0:
@@ -80,7 +82,7 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
         gold_s += generated - start
         replay_s += time.perf_counter() - generated
         final = steps[-1].score if steps else 0
-        if final == 100:
+        if final == 100 or attempt >= job.max_attempts:
             break
     trajectory = Trajectory(
         task_id=task.task_id,
@@ -116,7 +118,9 @@ class Collector:
     ``errors.jsonl`` (jobs that failed; they are retried on the next run).
     """
 
-    def __init__(self, root: Path, pool_factory, *, progress: bool = True) -> None:
+    def __init__(
+        self, root: Path, pool_factory: Callable[[], EnvPool], *, progress: bool = True
+    ) -> None:
         self.root = Path(root)
         self.store = TrajectoryStore(self.root)
         self.pool_factory = pool_factory

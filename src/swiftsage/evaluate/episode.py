@@ -118,6 +118,7 @@ def take_step(session: ScienceWorldSession, request: StepRequest) -> EnvView:
     start = time.perf_counter()
     record = session.step(request.action, resolve_ambiguity=request.resolve_ambiguity)
     episode = session.episode
+    assert episode is not None  # the step was taken in it
     valid, parser, valid_s = _valid(session, request.want_valid)
     return EnvView(
         task_description=session.task_description(),

@@ -82,7 +82,8 @@ def _clean_arg(arg: str) -> str:
 
 def _split_args(inner: str) -> list[str]:
     """Split on top-level commas (object names may hold parenthesised lists)."""
-    args, depth, current = [], 0, []
+    args, depth = [], 0
+    current: list[str] = []
     for char in inner:
         if char in "([":
             depth += 1
@@ -172,6 +173,7 @@ def parse_actions(text: str, table: ActionTable) -> ParseResult:
             continue
         for name, args in calls:
             action_type = table.find(name)
+            assert action_type is not None  # the calls found name known types only
             if any(not arg for arg in args):
                 dropped.append(Dropped(line, f"{action_type.name} has an empty argument"))
                 continue

@@ -14,6 +14,8 @@ does much less work per step:
 
 from __future__ import annotations
 
+from typing import Any
+
 import torch
 from torch.nn.functional import pad
 from transformers import AttentionInterface, DynamicCache, EncoderDecoderCache, PreTrainedModel
@@ -30,7 +32,7 @@ def grouped_cross_attention(
     key: torch.Tensor,
     value: torch.Tensor,
     attention_mask: torch.Tensor | None,
-    **kwargs,
+    **kwargs: Any,
 ) -> tuple[torch.Tensor, None]:
     """SDPA attention in which ``query`` may hold several beams per row of ``key``/``value``.
 

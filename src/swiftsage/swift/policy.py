@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import torch
 from hydra.utils import instantiate
@@ -51,7 +52,8 @@ class SwiftPolicy:
         device: str = "auto",
     ) -> None:
         self.device = pick_device(device)
-        self.model = model.to(self.device).eval()
+        # transformers types PreTrainedModel.to with the unbound signature of Module.to
+        self.model = model.to(self.device).eval()  # type: ignore[arg-type]
         self.tokenizer = tokenizer
         self.contexts = contexts
         self.num_beams = num_beams
@@ -67,7 +69,7 @@ class SwiftPolicy:
         *,
         data_format: str | None = None,
         k: int | None = None,
-        **settings: object,
+        **settings: Any,
     ) -> SwiftPolicy:
         """Load an exported Swift; with ``data_format``/``k`` refuse a checkpoint for other data."""
         meta = read_meta(path)

@@ -103,7 +103,8 @@ def train_swift(
         if _is_out_of_memory(err):
             raise _out_of_memory(cfg, trainer.global_step, err) from err
         raise
-    if trainer.fast_dev_run or not trainer.is_global_zero:
+    # Lightning sets Trainer.fast_dev_run at run time without declaring it
+    if trainer.fast_dev_run or not trainer.is_global_zero:  # type: ignore[attr-defined]
         run_logger.finish()
         return TrainResult(None, None, trained=True)
 
@@ -274,6 +275,7 @@ def _export_best(
     if checkpoint.best_model_path:
         state = torch.load(checkpoint.best_model_path, map_location="cpu", weights_only=False)
         module.load_state_dict(state["state_dict"])
+        assert checkpoint.best_model_score is not None  # monitored: a best path has its score
         best_step, best_loss = state["global_step"], float(checkpoint.best_model_score)
     else:
         log.warning("no validation ran (max_steps < val_every_n_steps): exporting the last weights")
