@@ -47,9 +47,13 @@ test: install  ## install, then run the default test suite (under ~10 min on 2 c
 test-all: install  ## every test, the slow ones too
 	$(PY) -m pytest -q
 
-lint: install  ## ruff
+lint: install  ## ruff check and ruff format --check (settings in pyproject.toml)
 	$(VENV)/bin/ruff check src recipes tests benchmarks run.py
 	$(VENV)/bin/ruff format --check src recipes tests benchmarks run.py
+
+.PHONY: typecheck
+typecheck: install  ## mypy over src/ (settings in pyproject.toml)
+	$(VENV)/bin/mypy
 
 bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/collect.py
@@ -64,4 +68,4 @@ bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
 	$(PY) benchmarks/gpu.py
 
 clean:  ## remove caches (keeps artifacts/ and .venv)
-	rm -rf .pytest_cache .ruff_cache outputs
+	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs
