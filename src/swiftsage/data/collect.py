@@ -6,19 +6,23 @@ import errno
 import json
 import logging
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
+from functools import partial
 from pathlib import Path
+from typing import cast
 
 from tqdm.auto import tqdm
 
 from swiftsage import jsonl
 from swiftsage.data.selection import SPLITS, select_variations
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
-from swiftsage.env import EnvPool, ScienceWorldSession
+from swiftsage.env import EnvPool, ScienceWorldSession, StepRecord
 from swiftsage.tasks import TaskSpec, get_task
 
 log = logging.getLogger(__name__)
+
+GoldKey = tuple[str, str, int]  # (split, task id, variation)
 
 
 @dataclass(frozen=True)
@@ -56,7 +60,9 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
     """
     task = get_task(job.task_id)
     gold_s = replay_s = 0.0
-    for attempt in range(1, job.max_attempts + 1):  # noqa: B007 (read after the loop)
+    attempt = 0
+    while True:  # at least one attempt
+        attempt += 1
         start = time.perf_counter()
         session.load(
             task,
@@ -68,7 +74,7 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
         description = session.task_description()
         actions = session.gold_actions()
         generated = time.perf_counter()
-        steps = []
+        steps: list[StepRecord] = []
         for action in actions:
             steps.append(session.step(action, resolve_ambiguity=False))
             if steps[-1].score < 0:
@@ -76,7 +82,7 @@ def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory,
         gold_s += generated - start
         replay_s += time.perf_counter() - generated
         final = steps[-1].score if steps else 0
-        if final == 100:
+        if final == 100 or attempt >= job.max_attempts:
             break
     trajectory = Trajectory(
         task_id=task.task_id,
@@ -112,7 +118,9 @@ class Collector:
     ``errors.jsonl`` (jobs that failed; they are retried on the next run).
     """
 
-    def __init__(self, root: Path, pool_factory, *, progress: bool = True) -> None:
+    def __init__(
+        self, root: Path, pool_factory: Callable[[], EnvPool], *, progress: bool = True
+    ) -> None:
         self.root = Path(root)
         self.store = TrajectoryStore(self.root)
         self.pool_factory = pool_factory
@@ -198,7 +206,7 @@ class Collector:
         report.seconds = time.perf_counter() - start
         return report
 
-    def _run(self, jobs: list, report: CollectReport) -> None:
+    def _run(self, jobs: list[tuple[GoldKey, GoldJob]], report: CollectReport) -> None:
         bar = tqdm(
             total=report.selected,
             initial=report.already_done,
@@ -211,25 +219,27 @@ class Collector:
         log_path = self.root / "collect_log.jsonl"
         try:
             for result in self._pool_().map_unordered(replay_gold, jobs):
+                key = list(cast(GoldKey, result.key))  # as submitted in ``jobs``
                 if result.ok:
+                    assert result.value is not None  # replay_gold always returns one
                     trajectory, timing = result.value
-                    self._write(lambda t=trajectory: self.store.append(t))
+                    self._write(partial(self.store.append, trajectory))
                     entry = {
-                        "key": list(result.key),
+                        "key": key,
                         **asdict(timing),
                         "attempts": trajectory.attempts,
                     }
-                    self._write(lambda e=entry: jsonl.append_line(log_path, e))
+                    self._write(partial(jsonl.append_line, log_path, entry))
                     report.collected += 1
                     steps += timing.steps
                 else:
-                    error = {
-                        "key": list(result.key),
+                    error: dict[str, object] = {
+                        "key": key,
                         "error": result.error,
                         "attempts": result.attempts,
                     }
                     report.errors.append(error)
-                    self._write(lambda e=error: jsonl.append_line(self.root / "errors.jsonl", e))
+                    self._write(partial(jsonl.append_line, self.root / "errors.jsonl", error))
                 bar.update(1)
                 bar.set_postfix(
                     steps_per_s=f"{steps / (time.perf_counter() - begun):.0f}",
@@ -239,7 +249,7 @@ class Collector:
         finally:
             bar.close()
 
-    def _write(self, write) -> None:
+    def _write(self, write: Callable[[], object]) -> None:
         try:
             write()
         except OSError as err:

@@ -14,6 +14,8 @@ does much less work per step:
 
 from __future__ import annotations
 
+from typing import Any
+
 import torch
 from torch.nn.functional import pad
 from transformers import AttentionInterface, DynamicCache, EncoderDecoderCache, PreTrainedModel
@@ -30,7 +32,7 @@ def grouped_cross_attention(
     key: torch.Tensor,
     value: torch.Tensor,
     attention_mask: torch.Tensor | None,
-    **kwargs,
+    **kwargs: Any,
 ) -> tuple[torch.Tensor, None]:
     """SDPA attention in which ``query`` may hold several beams per row of ``key``/``value``.
 
@@ -128,7 +130,8 @@ def beam_search(
             best, best_tokens = best[staying], best_tokens[staying]
             cache.cross_attention_cache.batch_select_indices(staying)
             scores, rows, sequences = scores[staying], rows[staying], sequences[staying]
-        cache.self_attention_cache.reorder_cache(rows.flatten())
+        # transformers annotates torch.LongTensor; any int64 Tensor is what it indexes with
+        cache.self_attention_cache.reorder_cache(rows.flatten())  # type: ignore[arg-type]
         sequences = sequences.flatten(0, 1)
     return generations
 
