@@ -91,8 +91,8 @@ class ReActAgent(PromptedAgent):
         while True:
             stop = self.stop_reason()
             if stop is not None:
-                info = {"thoughts": thoughts} if thoughts else {}
-                return Decision("", self.name, tuple(calls), info, end_episode=stop)
+                notes = {"thoughts": thoughts} if thoughts else {}
+                return Decision("", self.name, tuple(calls), notes, end_episode=stop)
             step = self.answer(view, calls)
             if not step.thought:
                 break
@@ -116,9 +116,9 @@ class ReActAgent(PromptedAgent):
             grounded = self.ground_released([step.action], view)
             info["grounding"] = grounded.how
             return grounded.action or self.fallback_action
-        grounded = nearest_valid(step.action, view.valid_actions or (), view.accepts)
-        if grounded is None:
+        nearest = nearest_valid(step.action, view.valid_actions or (), view.accepts)
+        if nearest is None:
             return step.action
-        if not grounded.exact:
-            info["edit_distance"] = grounded.distance
-        return grounded.action
+        if not nearest.exact:
+            info["edit_distance"] = nearest.distance
+        return nearest.action

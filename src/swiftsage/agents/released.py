@@ -173,6 +173,7 @@ class ReleasedSwiftSage:
         while isinstance(request, _Swift):  # again without a step between: the same input
             request = self._loop.send(beams)
         self._pending = request
+        assert request is not None  # act follows observe, which set a request
         return request.decision
 
     # -- the released loop ---------------------------------------------------------------------

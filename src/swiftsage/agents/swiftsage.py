@@ -70,6 +70,7 @@ class SwiftSageAgent:
         self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
         valid = {"candidates_valid": [is_valid(c, view) for c in candidates]}
         if reason is None:
+            assert choice is not None  # an invalid choice is a reason to switch
             return Decision(choice, "swift", info=self._with_dropped(valid))
         calls, info = self._call_sage(view, reason)
         info["skipped"] = self.buffer.prune(view)
@@ -86,7 +87,7 @@ class SwiftSageAgent:
         if choice.startswith(self._critical) and not self.sage_has_run:
             return "critical"
         swift_acted = last is not None and not self._last_from_buffer
-        if swift_acted and self.signals_exception(last.observation):
+        if swift_acted and last is not None and self.signals_exception(last.observation):
             return "exception"
         if self.stuck():
             return "stuck"
