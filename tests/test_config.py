@@ -58,6 +58,45 @@ def test_every_agent_option_composes_and_builds(compose_cfg, option):
     assert callable(instantiate(cfg.agent.build))
 
 
+@pytest.mark.parametrize(
+    ("agent", "override", "named"),
+    [
+        ("swiftsage", "agent.stop.max_steps=many", "max_steps"),
+        ("swiftsage", "agent.parts=[sagee]", "sagee"),
+        ("reflexion", "agent.build.max_trials=two", "max_trials"),
+        ("react", "agent.uses_llm=maybe", "uses_llm"),
+        ("react", "agent/rules=saycan_paper", "SayCanRulesConfig"),
+    ],
+)
+def test_the_agent_schemas_refuse_unknown_keys_and_wrong_types(compose_cfg, agent, override,
+                                                               named):  # fmt: skip
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_cfg(f"agent={agent}", override)
+    assert named in f"{err.value} {err.value.__cause__}"
+
+
+@pytest.mark.parametrize(
+    ("group", "option", "settings", "named"),
+    [
+        ("agent", "swiftsage", "stop: {max_step: 5}", "max_step"),
+        ("agent", "oracle", "parts: [sage]", "parts"),
+        ("agent", "saycan", "rerankr: {device: cpu}", "rerankr"),
+        ("agent", "react", "paper_rw: react_gpt4", "paper_rw"),
+        ("model", "t5_tiny", "max_sorce_length: 128", "max_sorce_length"),
+    ],
+)
+def test_a_misspelt_key_in_an_experiment_file_fails_at_composition(
+    compose_cfg, tmp_path, group, option, settings, named
+):
+    (tmp_path / "experiment").mkdir()
+    (tmp_path / "experiment" / "mine.yaml").write_text(
+        f"# @package _global_\ndefaults:\n  - override /{group}: {option}\n"
+        f"{group}: {{{settings}}}\n"
+    )
+    with pytest.raises(ConfigCompositionException, match=named):
+        compose_cfg("+experiment=mine", f"hydra.searchpath=[file://{tmp_path}]")
+
+
 @pytest.mark.parametrize("option", options("switch"))
 def test_every_switch_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"switch={option}")

@@ -104,6 +104,23 @@ def test_typos_fail_at_composition(compose_cfg, override):
         compose_cfg("recipe=train", override)
 
 
+@pytest.mark.parametrize(
+    ("override", "named"),
+    [
+        ("model.max_source_length=long", "max_source_length"),
+        ("model.generation.num_beams=[5]", "num_beams"),
+        ("model.train.batch_size=eight", "batch_size"),
+        ("model.trainable=perhaps", "trainable"),
+        ("model.trained_for.k=ten", "k"),
+    ],
+)
+def test_the_model_schema_refuses_unknown_keys_and_wrong_types(compose_cfg, override, named):
+    models = ["model=swift_sw"] if "trained_for" in override else []
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_cfg("recipe=train", *models, override)
+    assert named in f"{err.value} {err.value.__cause__}"
+
+
 def test_a_model_that_cannot_be_loaded_names_itself_and_the_offline_option(monkeypatch):
     monkeypatch.setenv("HF_HUB_OFFLINE", "1")
     with pytest.raises(ModelLoadError, match=r"google/flan-t5-small.*model=t5_tiny"):

@@ -1,4 +1,8 @@
 # The simulator's gold path: the upper bound, and a check of the harness (scores 100).
+defaults:
+  - schema
+  - _self_
+
 name: oracle
 paper_row: null
 uses_swift: false

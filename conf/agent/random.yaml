@@ -1,4 +1,8 @@
 # Uniform over the valid actions: the floor.
+defaults:
+  - schema
+  - _self_
+
 name: random
 paper_row: null
 uses_swift: false

@@ -1,5 +1,9 @@
 # Sage alone (an ablation, no published row): Sage plans and grounds an action buffer each
 # time the buffer is empty; no Swift. Buffer failures end a buffer by the switch/ rules.
+defaults:
+  - sage_only_schema
+  - _self_
+
 name: sage_only
 paper_row: null
 uses_swift: false

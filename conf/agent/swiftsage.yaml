@@ -1,6 +1,10 @@
 # SwiftSage (paper §3.4): Swift acts, Sage (llm/, prompt/) takes over by the switch/ rules.
 # switch=paper runs the paper's description; switch=original the released code's loop, with
 # the stop rules below and the fallback_ranker part (README "The released code's SwiftSage").
+defaults:
+  - swiftsage_schema
+  - _self_
+
 name: swiftsage
 paper_row: swiftsage_gpt4
 uses_swift: true

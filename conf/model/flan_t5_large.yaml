@@ -1,6 +1,10 @@
 # Swift as in the paper (appendix B.1): flan-t5-large fine-tuned on the K-window oracle
 # data with AdamW (lr 1e-4, eps 1e-6), effective batch 128, constant learning rate, the best
 # checkpoint by dev loss; sources <= 1024 tokens, targets <= 16; 5 beams, 5 candidates.
+defaults:
+  - schema
+  - _self_
+
 name: flan_t5_large
 backbone:
   _target_: swiftsage.swift.backbone.Pretrained

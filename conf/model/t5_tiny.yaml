@@ -1,6 +1,10 @@
 # A ~1 M-parameter T5 built from scratch, with a SentencePiece tokenizer trained on the
 # prepared dataset's text: no download, trains on a CPU. For the quickstart and the tests;
 # it learns the data's surface patterns, not the paper's results.
+defaults:
+  - schema
+  - _self_
+
 name: t5_tiny
 backbone:
   _target_: swiftsage.swift.backbone.ScratchT5

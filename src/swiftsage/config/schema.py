@@ -1,4 +1,4 @@
-"""Typed schemas for the data-only config groups, registered with Hydra's ConfigStore.
+"""Typed schemas of the config groups, registered with Hydra's ConfigStore.
 
 Each YAML option of a group lists the group's ``schema`` first in its ``defaults``, so a
 misspelt key or a value of the wrong type fails when the config is composed.
@@ -8,8 +8,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import Any
 
 from hydra.core.config_store import ConfigStore
+from omegaconf import MISSING
 
 from swiftsage.baselines.config import (
     ReActPromptConfig,
@@ -83,6 +85,54 @@ class DataConfig:
     k: int = 10
     format: DataFormat = DataFormat.v4
     downsample: DownsampleConfig = field(default_factory=DownsampleConfig)
+
+
+@dataclass
+class TrainedFor:
+    """The data a released checkpoint reads: its format and history window K."""
+
+    format: str = MISSING
+    k: int = MISSING
+
+
+@dataclass
+class TrainConfig:
+    batch_size: int = MISSING
+    effective_batch_size: int = MISSING
+    eval_batch_size: int = MISSING
+    val_every_n_steps: int = MISSING
+    group_by_length: bool = MISSING
+    num_workers: int = MISSING
+    num_threads: int | None = MISSING
+    seed: int = MISSING
+
+
+@dataclass
+class GenerationConfig:
+    num_beams: int = MISSING
+    num_return_sequences: int = MISSING
+    max_new_tokens: int = MISSING
+    batch_size: int = MISSING
+
+
+@dataclass
+class ModelConfig:
+    """Swift: its network, whether it is trained here, training and beam search.
+
+    ``backbone``, ``optimizer`` and ``scheduler`` are ``_target_`` nodes for
+    ``hydra.utils.instantiate``; the values and their meaning are in ``conf/model/``.
+    """
+
+    name: str = MISSING
+    backbone: Any = MISSING  # ``load(dataset_dir)`` gives the network and its tokenizer
+    trainable: bool = MISSING
+    trained_for: TrainedFor | None = MISSING
+    max_source_length: int = MISSING
+    max_target_length: int = MISSING
+    optimizer: Any = MISSING  # ``_partial_``: given the parameters
+    scheduler: Any = MISSING  # ``_partial_``: given the optimizer; null: none
+    train: TrainConfig = MISSING
+    generation: GenerationConfig = MISSING
 
 
 class EpisodeScore(StrEnum):
@@ -260,6 +310,7 @@ def register_schemas() -> None:
     store = ConfigStore.instance()
     store.store(group="env", name="schema", node=EnvConfig)
     store.store(group="data", name="schema", node=DataConfig)
+    store.store(group="model", name="schema", node=ModelConfig)
     store.store(group="eval", name="schema", node=EvalConfig)
     store.store(group="switch", name="schema", node=SwitchConfig)
     store.store(group="explorer", name="schema", node=ExplorerConfig)
@@ -272,3 +323,7 @@ def register_schemas() -> None:
     store.store(group="agent/rules", name="saycan_schema", node=SayCanRulesConfig)
     store.store(group="agent/rules", name="react_schema", node=ReActRulesConfig)
     store.store(group="agent/rules", name="reflexion_schema", node=ReflexionRulesConfig)
+    from swiftsage.agents.config import AGENT_SCHEMAS  # they name this module's SwitchConfig
+
+    for name, schema in AGENT_SCHEMAS.items():
+        store.store(group="agent", name=name, node=schema)

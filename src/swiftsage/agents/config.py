@@ -1,0 +1,185 @@
+"""Schemas of the ``agent/`` options, registered with Hydra's ConfigStore.
+
+Each option lists its schema first (``schema`` for agents without further keys, else
+``<agent>_schema``), so a misspelt key or a value of the wrong type fails when the config
+is composed. The values live in the YAML options; a schema holds none of them. ``build``
+is the agent's constructor, a ``_partial_`` ``_target_`` node; ``parts`` name the run-wide
+objects (:class:`Part`) it takes besides its ``build`` arguments.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from enum import StrEnum
+from typing import Any
+
+from omegaconf import MISSING
+
+from swiftsage.baselines.config import (
+    LoopStopConfig,
+    ReActRulesConfig,
+    ReflexionRulesConfig,
+    ReleasedGroundingConfig,
+    SayCanRulesConfig,
+    SwiftOnlyRulesConfig,
+)
+from swiftsage.config.schema import SwitchConfig
+
+
+class Part(StrEnum):
+    """A run-wide object an agent's constructor takes, built once and shared by every episode."""
+
+    sage = "sage"  # Sage: llm/ + prompt/, demonstrations from the oracle trajectories
+    llm = "llm"  # the llm/ backend alone
+    prompt = "prompt"  # the prompt/ option
+    demos = "demos"  # train-split oracle trajectories as the baselines' in-context examples
+    reranker = "reranker"  # agent.reranker instantiated (SayCan's SentenceBERT model)
+    fallback_ranker = "fallback_ranker"  # the released SwiftSage's SentenceBERT fallback
+
+
+@dataclass
+class AgentConfig:
+    """What every agent sets; the schema of agents without further keys (oracle, random)."""
+
+    name: str = MISSING
+    paper_row: str | None = MISSING  # the paper's row its results are shown beside
+    uses_swift: bool = MISSING  # a Swift policy is loaded and proposes candidates
+    uses_llm: bool = MISSING  # its run calls an LLM (llm/ and prompt/ name the run)
+    build: Any = MISSING  # the constructor: a ``_partial_`` ``_target_`` node
+
+    # what agents whose schema has no such key get
+    @property
+    def parts(self) -> Sequence[Part]:
+        """The run-wide objects the constructor takes (``agent.parts``)."""
+        return ()
+
+    @property
+    def step_limit(self) -> int | None:
+        """The agent's own step limit over ``eval.step_limit`` (``None``: eval's)."""
+        return None
+
+    @property
+    def resolve_ambiguity(self) -> bool | None:
+        """The agent's own ambiguity answers over ``env.resolve_ambiguity`` (``None``: env's)."""
+        return None
+
+
+@dataclass
+class PartialConfig:
+    """A ``_partial_`` ``_target_`` node: the constructor and the arguments set here."""
+
+    _target_: str = MISSING
+    _partial_: bool = MISSING
+
+
+@dataclass
+class RulesBuildConfig(PartialConfig):
+    """The arguments every baseline takes from its ``agent.rules`` preset."""
+
+    grounding: ReleasedGroundingConfig | None = MISSING
+    loop_stop: LoopStopConfig | None = MISSING
+    placeholder: str = MISSING
+    fallback_action: str = MISSING
+
+
+@dataclass
+class SwiftOnlyBuildConfig(RulesBuildConfig):
+    avoid_repeats: bool = MISSING
+
+
+@dataclass
+class ReActBuildConfig(RulesBuildConfig):
+    max_thoughts: int | None = MISSING
+    think_turns_count: bool = MISSING
+    max_turns: int | None = MISSING
+
+
+@dataclass
+class ReflexionBuildConfig(ReActBuildConfig):
+    max_trials: int = MISSING
+    success_score: int = MISSING
+    memory_size: int | None = MISSING
+
+
+@dataclass
+class SageOnlyBuildConfig(PartialConfig):
+    switch: SwitchConfig = MISSING
+    fallback_action: str = MISSING
+
+
+@dataclass
+class StopConfig:
+    """The released SwiftSage loop's caps (``switch=original``; ORIGINAL_CODE.md B14, A2.4)."""
+
+    min_entries: int | None = MISSING
+    zero_reward_window: int = MISSING
+    max_steps: int | None = MISSING
+    max_idle_iterations: int = MISSING
+
+
+@dataclass
+class SwiftSageBuildConfig(PartialConfig):
+    switch: SwitchConfig = MISSING
+    stop: StopConfig = MISSING
+
+
+@dataclass
+class BaselineAgentConfig(AgentConfig):
+    """A baseline: its rules are an ``agent/rules`` preset, which may set its own step
+    limit and ambiguity answers."""
+
+    step_limit: int | None = MISSING
+    resolve_ambiguity: bool | None = MISSING
+
+
+@dataclass
+class SwiftOnlyAgentConfig(BaselineAgentConfig):
+    rules: SwiftOnlyRulesConfig = MISSING
+    build: SwiftOnlyBuildConfig = MISSING
+
+
+@dataclass
+class SayCanAgentConfig(BaselineAgentConfig):
+    parts: list[Part] = MISSING
+    reranker: Any = MISSING  # a ``_target_`` node: SentenceBERT over the valid actions
+    rules: SayCanRulesConfig = MISSING
+    build: RulesBuildConfig = MISSING
+
+
+@dataclass
+class ReActAgentConfig(BaselineAgentConfig):
+    parts: list[Part] = MISSING
+    rules: ReActRulesConfig = MISSING
+    build: ReActBuildConfig = MISSING
+
+
+@dataclass
+class ReflexionAgentConfig(ReActAgentConfig):
+    rules: ReflexionRulesConfig = MISSING
+    build: ReflexionBuildConfig = MISSING
+
+
+@dataclass
+class SageOnlyAgentConfig(AgentConfig):
+    parts: list[Part] = MISSING
+    build: SageOnlyBuildConfig = MISSING
+
+
+@dataclass
+class SwiftSageAgentConfig(AgentConfig):
+    parts: list[Part] = MISSING
+    stop: StopConfig = MISSING  # read by switch=original's loop
+    build: SwiftSageBuildConfig = MISSING
+
+
+# the schema each option names in its defaults: ``schema`` or ``<name>_schema``
+AGENT_SCHEMAS: dict[str, type[AgentConfig]] = {
+    "schema": AgentConfig,
+    "swift_only_schema": SwiftOnlyAgentConfig,
+    "saycan_schema": SayCanAgentConfig,
+    "react_schema": ReActAgentConfig,
+    "reflexion_schema": ReflexionAgentConfig,
+    "sage_only_schema": SageOnlyAgentConfig,
+    "swiftsage_schema": SwiftSageAgentConfig,
+}
