@@ -6,13 +6,21 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from swiftsage.evaluate.bundle import Manifest, write_bundle
+from swiftsage.config.run import RunConfig
+from swiftsage.evaluate.bundle import BundledRun, Manifest, saved_config, write_bundle
+
+
+def bundle_run(folder: Path, target: Path) -> Manifest:
+    """Bundle the run in ``folder`` into ``target``, as its saved config describes it."""
+    saved = RunConfig.of(saved_config(folder))
+    run = BundledRun(saved.agent, saved.llm, saved.model, saved.swift, saved.trajectories)
+    return write_bundle(folder, target, run)
 
 
 def bundle(cfg: DictConfig, output_dir: Path, *, run: str, out: str | None = None) -> Manifest:
     """Write ``<run>/bundle.tar.gz`` (or ``out``) and say what it holds."""
     target = Path(out) if out else Path(run) / "bundle.tar.gz"
-    manifest = write_bundle(Path(run), target)
+    manifest = bundle_run(Path(run), target)
     print(
         f"\nbundle {target} ({target.stat().st_size:,} bytes): {manifest.episodes} episodes, "
         f"{manifest.responses} LLM responses, ScienceWorld {manifest.versions['scienceworld']}"

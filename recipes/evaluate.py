@@ -3,15 +3,23 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from omegaconf import DictConfig, OmegaConf
 
+from swiftsage.agents.base import Agent
 from swiftsage.agents.factory import agent_factory
-from swiftsage.evaluate.session import EvalRun, evaluate_agent
+from swiftsage.config.paths import run_folder
+from swiftsage.config.run import RunConfig
+from swiftsage.evaluate.session import EvalJob, EvalRun, evaluate_agent
 from swiftsage.evaluate.shards import Shard
 from swiftsage.evaluate.sweep import RUN_POINTER
 from swiftsage.llm.credentials import redact_secrets
+
+if TYPE_CHECKING:
+    from swiftsage.swift.policy import SwiftPolicy
 
 # how results are computed and described, or which share of the run a process plays (every
 # shard of a run shares its folder), not how episodes are played
@@ -51,11 +59,31 @@ def run_identity(cfg: DictConfig) -> dict:
     return identity
 
 
+def make_agents(run: RunConfig) -> tuple[Callable[[], Agent], SwiftPolicy | None]:
+    """``(make_agent, swift_policy)`` for ``run.agent``; the policy is ``None`` for agents
+    without Swift. The run-wide parts are built first: a missing key fails before Swift loads."""
+    parts = run.parts().build(run.agent.parts)
+    if not run.agent.uses_swift:
+        return agent_factory(run.agent, parts), None
+    from swiftsage.swift.policy import load_policy
+
+    policy = load_policy(run.model, run.data, run.swift)
+    return agent_factory(run.agent, parts, policy.contexts), policy
+
+
+def eval_job(run: RunConfig, identity: dict) -> EvalJob:
+    """The evaluation ``run`` describes, in the folder its ``identity`` names."""
+    folder, _ = run_folder(run.outputs, run.agent.name, identity)
+    return EvalJob(run.agent, run.eval, run.env, run.explorer, folder, run.runs, run.saved,
+                   run.logger, run.progress)  # fmt: skip
+
+
 def evaluate(cfg: DictConfig, output_dir: Path) -> EvalRun:
     """Evaluate ``cfg.agent`` on ``cfg.eval``; rerunning the command resumes the run."""
-    Shard.parse(cfg.eval.shard)  # a bad spec fails before any model loads
-    make_agent, policy = agent_factory(cfg)
-    run = evaluate_agent(cfg, make_agent, identity=run_identity(cfg), policy=policy)
+    typed = RunConfig.of(cfg)
+    Shard.parse(typed.eval.shard)  # a bad spec fails before any model loads
+    make_agent, policy = make_agents(typed)
+    run = evaluate_agent(eval_job(typed, run_identity(cfg)), make_agent, policy=policy)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "results.md").write_text(run.table)
     (output_dir / RUN_POINTER).write_text(json.dumps({"run": str(run.folder)}) + "\n")

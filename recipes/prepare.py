@@ -6,14 +6,19 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from swiftsage.config.run import RunConfig
 from swiftsage.data.prepare import PreparedData, prepare_data
+
+
+def prepare_run(run: RunConfig) -> PreparedData:
+    """Collect, down-sample and format (or reuse) the dataset ``run.data`` describes."""
+    return prepare_data(run.data, run.env, run.dataset, run.trajectories, force=run.force,
+                        progress=run.progress)  # fmt: skip
 
 
 def prepare(cfg: DictConfig, output_dir: Path) -> PreparedData:
     """Collect, down-sample and format the data; print and save the statistics table."""
-    prepared = prepare_data(
-        cfg.data, cfg.env, Path(cfg.paths.artifacts), force=cfg.force, progress=cfg.progress
-    )
+    prepared = prepare_run(RunConfig.of(cfg))
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "stats.md").write_text(prepared.stats_table)
     sizes = ", ".join(f"{split} {len(rows):,}" for split, rows in prepared.dataset.items())

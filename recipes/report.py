@@ -6,6 +6,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
+from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.explorer import write_index
 from swiftsage.evaluate.records import run_records
@@ -21,19 +22,20 @@ def report(
     eval_name: str | None = None,
 ) -> str:
     """Every run under ``<outputs>/runs`` (or the listed ``recipe.runs``), one column each."""
-    source = [Path(r) for r in runs] if runs else Path(cfg.paths.outputs) / "runs"
+    run = RunConfig.of(cfg)
+    source = [Path(r) for r in runs] if runs else run.runs
     missing = [str(r) for r in runs or () if not run_records(Path(r))]
     if missing:
         raise ConfigError(f"not an evaluation run folder with records: {missing}")
-    table = render_report(source, eval_name, bootstrap_from(cfg.eval))
+    table = render_report(source, eval_name, bootstrap_from(run.eval))
     if not table:
         raise ConfigError(f"no finished episodes found under {source}")
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "report.md").write_text(table)
-    if cfg.explorer.enabled:
+    if run.explorer.enabled:
         folders = [Path(r) for r in runs] if runs else find_runs(source, eval_name)
         title = f"Evaluation {eval_name or 'runs'}: trajectory explorer"
-        page = write_index(output_dir / "explorer.html", folders, cfg.explorer, title)
+        page = write_index(output_dir / "explorer.html", folders, run.explorer, title)
         print(f"explorer: {page}")
     print(table)
     return table

@@ -2,16 +2,34 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from omegaconf import DictConfig
 
-from swiftsage.swift.training import TrainResult, train_swift
+from swiftsage.config.run import RunConfig
+
+if TYPE_CHECKING:
+    from lightning import Callback
+
+    from swiftsage.swift.training import TrainResult
+
+
+def train_run(run: RunConfig, output_dir: Path, *, resume: bool = False,
+              callbacks: Sequence[Callback] = ()) -> TrainResult:  # fmt: skip
+    """Train (or reuse) the Swift that ``run`` describes, on its prepared dataset."""
+    from swiftsage.swift.training import train_swift
+
+    return train_swift(
+        run.model, run.data, run.dataset, run.swift, output_dir, trainer=run.trainer,
+        logger=run.logger, config=run.saved, force=run.force, resume=resume, callbacks=callbacks,
+    )  # fmt: skip
 
 
 def train(cfg: DictConfig, output_dir: Path, *, resume: bool = False) -> TrainResult:
     """Train (or reuse) the Swift that ``cfg`` describes and print where it is."""
-    result = train_swift(cfg, output_dir, resume=resume)
+    result = train_run(RunConfig.of(cfg), output_dir, resume=resume)
     if result.path is None:
         print("\nfast_dev_run: nothing exported\n")
         return result

@@ -4,15 +4,49 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
-from swiftsage.evaluate.verify import VerifyReport, verify_bundle
+from swiftsage.agents.factory import agent_factory
+from swiftsage.config.run import RunConfig
+from swiftsage.evaluate.bundle import read_bundle
+from swiftsage.evaluate.session import eval_settings
+from swiftsage.evaluate.verify import VerifyReport, stage_replay, verify_bundle
+from swiftsage.swift.context import ContextBuilder
+
+
+def replay_config(saved: DictConfig, workdir: Path, workers: int) -> DictConfig:
+    """A bundle's config pointed at ``workdir``: its own cache and oracle store, offline,
+    ``workers`` simulators, Swift's candidates as recorded (no batching)."""
+    cfg = OmegaConf.create(OmegaConf.to_container(saved))
+    cfg.paths.artifacts = str(workdir / "artifacts")
+    cfg.paths.outputs = str(workdir / "outputs")
+    cfg.env.num_workers = workers
+    cfg.eval.batch_swift = False
+    cfg.progress = False
+    if cfg.agent.uses_llm:
+        cfg.llm.cache = True
+        cfg.llm.cache_only = True
+        cfg.llm.cache_dir = str(workdir / "llm_cache")
+    return cfg  # type: ignore[return-value]
+
+
+def replay_bundle(path: Path, workdir: Path, *, workers: int = 1) -> VerifyReport:
+    """Replay every episode of the bundle at ``path`` in ``workdir``; compare each with
+    its record."""
+    bundle = read_bundle(path)
+    run = RunConfig.of(replay_config(bundle.config, Path(workdir), workers))
+    stage_replay(bundle, Path(run.llm.cache_dir) if run.agent.uses_llm else None,
+                 run.trajectories)  # fmt: skip
+    contexts = ContextBuilder.from_data_config(run.data) if run.agent.uses_swift else None
+    make_agent = agent_factory(run.agent, run.parts().build(run.agent.parts), contexts)
+    settings = eval_settings(run.eval, run.env, run.agent)
+    return verify_bundle(bundle, workdir, make_agent, env=run.env, settings=settings)
 
 
 def verify(cfg: DictConfig, output_dir: Path, *, workers: int = 1) -> VerifyReport:
     """Replay every episode of ``cfg.bundle``; write and print the per-episode report."""
     output_dir.mkdir(parents=True, exist_ok=True)
-    report = verify_bundle(Path(cfg.bundle), output_dir / "replay", num_workers=workers)
+    report = replay_bundle(Path(cfg.bundle), output_dir / "replay", workers=workers)
     text = report.markdown()
     (output_dir / "verify.md").write_text(text)
     print(text)

@@ -7,19 +7,16 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from hydra import compose, initialize_config_dir
 from omegaconf import DictConfig
 
 from llm_server import ScriptedLLMServer
-from swiftsage.config import register_schemas
-from swiftsage.env import ScienceWorldSession
-
-ROOT = Path(__file__).resolve().parents[1]
-CONF = ROOT / "conf"
+from shipped import compose_config
+from swiftsage.config.run import RunConfig
+from swiftsage.env import EnvConfig, JvmOptions, ScienceWorldSession, jvm_options
+from swiftsage.evaluate.runner import EvalSettings
 
 os.environ.setdefault("WANDB_MODE", "offline")
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
-register_schemas()
 
 # the t5_tiny Swift the session's tests share: 16 optimizer steps of 8 examples, sources
 # cut to 128 tokens, the dev loss measured every 4 steps
@@ -33,12 +30,41 @@ TINY_SWIFT = (
 @pytest.fixture(scope="session")
 def compose_cfg() -> Callable[..., DictConfig]:
     """Compose the project's config in-process, as ``run.py`` would."""
+    return compose_config
 
-    def _compose(*overrides: str) -> DictConfig:
-        with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-            return compose("config", overrides=list(overrides))
 
-    return _compose
+@pytest.fixture(scope="session")
+def compose_run(compose_cfg) -> Callable[..., RunConfig]:
+    """Compose the project's config and convert its groups, as a recipe does."""
+
+    def _compose_run(*overrides: str) -> RunConfig:
+        return RunConfig.of(compose_cfg(*overrides))
+
+    return _compose_run
+
+
+@pytest.fixture(scope="session")
+def settings_of(compose_run) -> Callable[..., EvalSettings]:
+    """How the evaluator plays episodes under a config's ``eval/``, ``env/`` and agent."""
+    from swiftsage.evaluate.session import eval_settings
+
+    def _settings(*overrides: str) -> EvalSettings:
+        run = compose_run(*overrides)
+        return eval_settings(run.eval, run.env, run.agent)
+
+    return _settings
+
+
+@pytest.fixture(scope="session")
+def env_config(compose_run) -> EnvConfig:
+    """The shipped ``env/`` settings: the JVM options and pool sizes the CLI runs with."""
+    return compose_run().env
+
+
+@pytest.fixture(scope="session")
+def jvm(env_config) -> JvmOptions:
+    """How the shipped ``env/`` launches a simulator's JVM."""
+    return jvm_options(env_config)
 
 
 @pytest.fixture
@@ -49,20 +75,20 @@ def llm_server() -> Iterator[ScriptedLLMServer]:
 
 
 @pytest.fixture(scope="session")
-def session() -> Iterator[ScienceWorldSession]:
+def session(jvm) -> Iterator[ScienceWorldSession]:
     """One real simulator shared by the tests that only load and step."""
-    with ScienceWorldSession() as sw:
+    with ScienceWorldSession(jvm) as sw:
         yield sw
 
 
 @pytest.fixture(scope="session")
 def prepared_tiny(compose_cfg, tmp_path_factory) -> Path:
     """An artifacts folder holding the prepared data=tiny dataset (real simulator, ~30 s)."""
-    from swiftsage.data.prepare import prepare_data
+    from recipes.prepare import prepare_run
 
     artifacts = tmp_path_factory.mktemp("tiny-artifacts")
-    cfg = compose_cfg("data=tiny", f"paths.artifacts={artifacts}", "progress=false")
-    prepare_data(cfg.data, cfg.env, artifacts, progress=False)
+    prepare_run(RunConfig.of(compose_cfg("data=tiny", f"paths.artifacts={artifacts}",
+                                         "progress=false")))  # fmt: skip
     return artifacts
 
 

@@ -10,13 +10,12 @@ import pytest
 
 from episodes import start_for
 from llm_server import Reply
-from recipes.evaluate import evaluate
-from swiftsage.agents.factory import agent_factory
+from recipes.evaluate import evaluate, make_agents
 from swiftsage.agents.react import ReActAgent
 from swiftsage.agents.sage_only import SageOnlyAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.baselines.rerank import SentenceReranker
-from swiftsage.data.prepare import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
@@ -60,9 +59,9 @@ def _prompt_of(request) -> str:
 
 
 def test_saycan_reranks_the_llms_picks_onto_valid_actions(
-    session, compose_cfg, llm, llm_server, reranker
+    session, compose_run, llm, llm_server, reranker
 ):
-    agent = SayCanAgent(llm, compose_cfg("agent=saycan").prompt, reranker)
+    agent = SayCanAgent(llm, compose_run("agent=saycan").prompt, reranker)
     episode = Episode(session, agent)
     assert "go to kitchen" not in episode.view.valid_actions
     llm_server.script(Reply("1. go to kitchen\n2. fly to the moon", prompt_tokens=1500))
@@ -85,9 +84,9 @@ def test_saycan_reranks_the_llms_picks_onto_valid_actions(
 
 
 def test_saycan_recovers_from_an_answer_without_actions(
-    session, compose_cfg, llm, llm_server, reranker
+    session, compose_run, llm, llm_server, reranker
 ):
-    agent = SayCanAgent(llm, compose_cfg("agent=saycan").prompt, reranker)
+    agent = SayCanAgent(llm, compose_run("agent=saycan").prompt, reranker)
     episode = Episode(session, agent)
     llm_server.script(Reply("```\n```"))
     decision = episode.step()
@@ -98,8 +97,8 @@ def test_saycan_recovers_from_an_answer_without_actions(
 # -- ReAct -----------------------------------------------------------------------------------
 
 
-def test_react_thinks_without_acting_and_grounds_a_near_miss(session, compose_cfg, llm, llm_server):
-    agent = ReActAgent(llm, compose_cfg("agent=react").prompt)
+def test_react_thinks_without_acting_and_grounds_a_near_miss(session, compose_run, llm, llm_server):
+    agent = ReActAgent(llm, compose_run("agent=react").prompt)
     episode = Episode(session, agent)
     llm_server.script(
         Reply(THOUGHT, prompt_tokens=900, completion_tokens=15),
@@ -119,9 +118,9 @@ def test_react_thinks_without_acting_and_grounds_a_near_miss(session, compose_cf
 
 
 def test_react_recovers_from_empty_answers_and_endless_thinking(
-    session, compose_cfg, llm, llm_server
+    session, compose_run, llm, llm_server
 ):
-    agent = ReActAgent(llm, compose_cfg("agent=react").prompt, max_thoughts=2)
+    agent = ReActAgent(llm, compose_run("agent=react").prompt, max_thoughts=2)
     episode = Episode(session, agent)
     llm_server.script(Reply(""))
     empty = episode.step()
@@ -132,10 +131,10 @@ def test_react_recovers_from_empty_answers_and_endless_thinking(
     assert stuck.info["thoughts"] == ["a", "b"] and len(stuck.llm_calls) == 3
 
 
-def test_react_shows_train_demonstrations_with_thoughts(session, compose_cfg, llm, llm_server):
+def test_react_shows_train_demonstrations_with_thoughts(session, compose_run, llm, llm_server):
     from swiftsage.baselines.demos import demos_from_config
 
-    prompt = compose_cfg("agent=react").prompt
+    prompt = compose_run("agent=react").prompt
     agent = ReActAgent(llm, prompt, demos_from_config(TRAJECTORIES, prompt))
     episode = Episode(session, agent, task_id="2-1", variation=270)
     llm_server.script(Reply("teleport to kitchen"))
@@ -158,7 +157,7 @@ def _evaluation(compose_cfg, llm_server, tmp_path, *overrides):
         "llm.retry.max_retries=0", "llm.cache=false", f"paths.outputs={tmp_path}/out",
         f"paths.artifacts={tmp_path}/art", "progress=false", *overrides,
     )  # fmt: skip
-    shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path / "art", cfg.data, cfg.env))
+    shutil.copytree(TRAJECTORIES, RunConfig.of(cfg).trajectories)
     return cfg
 
 
@@ -208,9 +207,9 @@ def test_reflexion_reflects_after_a_failed_trial_and_keeps_the_best(
 # -- Sage alone --------------------------------------------------------------------------------
 
 
-def test_sage_only_plans_whenever_its_buffer_is_empty(session, compose_cfg, llm, llm_server):
-    cfg = compose_cfg("agent=sage_only")
-    agent = SageOnlyAgent(Sage.from_config(llm, cfg.prompt, None), cfg.switch)
+def test_sage_only_plans_whenever_its_buffer_is_empty(session, compose_run, llm, llm_server):
+    run = compose_run("agent=sage_only")
+    agent = SageOnlyAgent(Sage.from_config(llm, run.prompt, None), run.switch)
     episode = Episode(session, agent)
     plan = "A1: a bowl. A4: go to the kitchen and look at the bowl. A5: none."
     buffer = "Action 1: TELEPORT(kitchen)\nAction 2: PICK(unicorn)\nAction 3: LOOK(bowl)"
@@ -235,13 +234,13 @@ def test_sage_only_plans_whenever_its_buffer_is_empty(session, compose_cfg, llm,
 # -- the factory wires real parts --------------------------------------------------------------
 
 
-def test_the_factory_builds_saycan_with_its_model_and_demos(compose_cfg, llm_server, tmp_path):
-    cfg = compose_cfg(
+def test_the_factory_builds_saycan_with_its_model_and_demos(compose_run, llm_server, tmp_path):
+    run = compose_run(
         "agent=saycan", "llm=vllm", "llm.model=openai/scripted",
         f"llm.api_base={llm_server.base_url}", f"paths.artifacts={tmp_path}",
     )  # fmt: skip
-    shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path, cfg.data, cfg.env))
-    make_agent, policy = agent_factory(cfg)
+    shutil.copytree(TRAJECTORIES, run.trajectories)
+    make_agent, policy = make_agents(run)
     agent = make_agent()
     assert policy is None and isinstance(agent, SayCanAgent)
     assert agent.reranker is make_agent().reranker  # one model per run

@@ -17,7 +17,7 @@ from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.agents.swift_only import SwiftOnlyAgent
 from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.baselines.transcript import token_counter
-from swiftsage.data.prepare import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.llm import LLM
@@ -42,10 +42,10 @@ class Episode:
         return decision
 
 
-def _rules(compose_cfg, experiment, *overrides):
-    cfg = compose_cfg(f"+experiment={experiment}", *overrides)
-    b = cfg.agent.build
-    return cfg, {"grounding": b.grounding, "loop_stop": b.loop_stop, "placeholder": b.placeholder}
+def _rules(compose_run, experiment, *overrides):
+    run = compose_run(f"+experiment={experiment}", *overrides)
+    b = run.agent.build
+    return run, {"grounding": b.grounding, "loop_stop": b.loop_stop, "placeholder": b.placeholder}
 
 
 @pytest.fixture
@@ -60,8 +60,8 @@ def _prompt_of(request) -> str:
 # -- Swift only (F1) ---------------------------------------------------------------------------
 
 
-def test_swift_only_grounds_its_candidates_and_stops_in_a_loop(session, compose_cfg):
-    _, rules = _rules(compose_cfg, "swift_only")
+def test_swift_only_grounds_its_candidates_and_stops_in_a_loop(session, compose_run):
+    _, rules = _rules(compose_run, "swift_only")
     agent = SwiftOnlyAgent(lambda *_: "", **rules)
     episode = Episode(session, agent)
     first = episode.step(["look around", "fly away", "teleport to kitchen", "x", "y"])
@@ -85,7 +85,7 @@ def test_swift_only_grounds_its_candidates_and_stops_in_a_loop(session, compose_
         assert again.step(["xyzzy!"]).end_episode is None  # one override: no loop stop
 
 
-def test_swift_only_paper_rules_record_candidates_validity(session, compose_cfg):
+def test_swift_only_paper_rules_record_candidates_validity(session, compose_run):
     agent = SwiftOnlyAgent(lambda *_: "")
     episode = Episode(session, agent)
     decision = episode.step(["fly away", "teleport to kitchen"])
@@ -103,9 +103,9 @@ def reranker():
 
 
 def test_saycan_original_sends_five_samples_at_half_temperature(
-    session, compose_cfg, llm, llm_server, reranker
+    session, compose_run, llm, llm_server, reranker
 ):
-    cfg, rules = _rules(compose_cfg, "saycan_gpt4")
+    cfg, rules = _rules(compose_run, "saycan_gpt4")
     agent = SayCanAgent(llm, cfg.prompt, reranker, **rules)
     episode = Episode(session, agent)
     samples = (" fly to the moon", "teleport to kitchen ", "look around", "x", "y")
@@ -137,9 +137,9 @@ def episode_task_tail(agent) -> str:
 
 
 def test_react_original_counts_thoughts_toward_the_exclusion_and_the_loop_stop(
-    session, compose_cfg, llm, llm_server
+    session, compose_run, llm, llm_server
 ):
-    cfg, rules = _rules(compose_cfg, "react_gpt4")
+    cfg, rules = _rules(compose_run, "react_gpt4")
     b = cfg.agent.build
     agent = ReActAgent(
         llm, cfg.prompt, max_thoughts=b.max_thoughts, think_turns_count=b.think_turns_count,
@@ -167,8 +167,8 @@ def test_react_original_counts_thoughts_toward_the_exclusion_and_the_loop_stop(
     assert len(stopped.llm_calls) == 4 and agent.recorded.turns == 10
 
 
-def test_react_original_thoughts_count_toward_the_turn_cap(session, compose_cfg, llm, llm_server):
-    cfg, rules = _rules(compose_cfg, "react_gpt4")
+def test_react_original_thoughts_count_toward_the_turn_cap(session, compose_run, llm, llm_server):
+    cfg, rules = _rules(compose_run, "react_gpt4")
     agent = ReActAgent(llm, cfg.prompt, max_thoughts=None, think_turns_count=True, max_turns=3,
                        **rules)  # fmt: skip
     episode = Episode(session, agent)
@@ -179,9 +179,9 @@ def test_react_original_thoughts_count_toward_the_turn_cap(session, compose_cfg,
 
 
 def test_react_original_uncounted_thoughts_leave_the_rules_alone(
-    session, compose_cfg, llm, llm_server
+    session, compose_run, llm, llm_server
 ):
-    cfg, rules = _rules(compose_cfg, "react_gpt4")
+    cfg, rules = _rules(compose_run, "react_gpt4")
     agent = ReActAgent(llm, cfg.prompt, max_thoughts=None, think_turns_count=False, max_turns=3,
                        **rules)  # fmt: skip
     episode = Episode(session, agent)
@@ -192,11 +192,11 @@ def test_react_original_uncounted_thoughts_leave_the_rules_alone(
 
 
 def test_react_original_cuts_the_example_then_the_episode_to_the_window(
-    session, compose_cfg, llm, llm_server
+    session, compose_run, llm, llm_server
 ):
     from swiftsage.baselines.demos import demos_from_config
 
-    cfg, rules = _rules(compose_cfg, "react_gpt4", "llm=vllm", "llm.context_tokens=500")
+    cfg, rules = _rules(compose_run, "react_gpt4", "llm=vllm", "llm.context_tokens=500")
     demos = demos_from_config(TRAJECTORIES, cfg.prompt)
     agent = ReActAgent(llm, cfg.prompt, demos, max_thoughts=None, think_turns_count=True,
                        max_turns=200, **{**rules, "loop_stop": None})  # fmt: skip
@@ -221,8 +221,8 @@ def test_react_original_cuts_the_example_then_the_episode_to_the_window(
 # -- Reflexion (F4) ---------------------------------------------------------------------------
 
 
-def _reflexion(compose_cfg, llm, *overrides):
-    cfg, rules = _rules(compose_cfg, "reflexion_gpt4", *overrides)
+def _reflexion(compose_run, llm, *overrides):
+    cfg, rules = _rules(compose_run, "reflexion_gpt4", *overrides)
     b = cfg.agent.build
     return ReflexionAgent(
         llm, cfg.prompt, max_thoughts=b.max_thoughts, think_turns_count=b.think_turns_count,
@@ -231,8 +231,8 @@ def _reflexion(compose_cfg, llm, *overrides):
     )  # fmt: skip
 
 
-def test_reflexion_original_climbs_the_temperature_ladder(session, compose_cfg, llm, llm_server):
-    agent = _reflexion(compose_cfg, llm)
+def test_reflexion_original_climbs_the_temperature_ladder(session, compose_run, llm, llm_server):
+    agent = _reflexion(compose_run, llm)
     episode = Episode(session, agent)
     llm_server.script(Reply(""), Reply("look"), Reply("teleport to kitchen"))
     decision = episode.step()
@@ -245,9 +245,9 @@ def test_reflexion_original_climbs_the_temperature_ladder(session, compose_cfg, 
 
 
 def test_reflexion_original_shows_the_last_three_reflections_and_stops_at_its_cap(
-    session, compose_cfg, llm, llm_server
+    session, compose_run, llm, llm_server
 ):
-    agent = _reflexion(compose_cfg, llm, "agent.rules.max_trials=5")
+    agent = _reflexion(compose_run, llm, "agent.rules.max_trials=5")
     for trial in range(5):
         episode = Episode(session, agent)
         llm_server.script(Reply("teleport to kitchen"))
@@ -271,8 +271,8 @@ def test_reflexion_original_shows_the_last_three_reflections_and_stops_at_its_ca
     assert agent.trials_done == 5 and len(agent.reflections) == 4
 
 
-def test_reflexion_stops_after_a_solved_trial(compose_cfg, llm):
-    agent = _reflexion(compose_cfg, llm)
+def test_reflexion_stops_after_a_solved_trial(compose_run, llm):
+    agent = _reflexion(compose_run, llm)
     assert agent.retry(100) is None and agent.trials_done == 1
 
 
@@ -289,7 +289,7 @@ def test_the_agent_step_limit_beats_eval_and_is_in_the_results(compose_cfg, llm_
         f"paths.artifacts={tmp_path}/art", "progress=false", "agent=react",
         "agent/rules=react_original", "agent.rules.step_limit=3", "agent.rules.loop_stop=null",
     )  # fmt: skip
-    shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path / "art", cfg.data, cfg.env))
+    shutil.copytree(TRAJECTORIES, RunConfig.of(cfg).trajectories)
     run = evaluate(cfg, tmp_path / "hydra")
     [record] = EpisodeLog(run.folder / "episodes.jsonl")
     assert record.status == "finished" and len(record.steps) == 3

@@ -65,7 +65,7 @@ def test_every_prompt_option_is_tested_here_or_with_sage():
 
 
 @pytest.mark.parametrize("option", sorted(BASELINE_PROMPTS))
-def test_every_baseline_prompt_builds_its_agent(compose_cfg, option):
+def test_every_baseline_prompt_builds_its_agent(compose_run, option):
     from swiftsage.agents.react import ReActAgent
     from swiftsage.agents.reflexion import ReflexionAgent
     from swiftsage.agents.saycan import SayCanAgent
@@ -75,10 +75,10 @@ def test_every_baseline_prompt_builds_its_agent(compose_cfg, option):
         "react": lambda prompt: ReActAgent(None, prompt),
         "reflexion": lambda prompt: ReflexionAgent(None, prompt),
     }
-    cfg = compose_cfg(f"prompt={option}")
-    assert cfg.prompt.name == option and cfg.prompt.version >= 1
-    agent = build[BASELINE_PROMPTS[option]](cfg.prompt)  # its templates compile
-    assert agent.text.name == f"{option}@v{cfg.prompt.version}"
+    prompt = compose_run(f"prompt={option}").prompt
+    assert prompt.name == option and prompt.version >= 1
+    agent = build[BASELINE_PROMPTS[option]](prompt)  # its templates compile
+    assert agent.text.name == f"{option}@v{prompt.version}"
 
 
 def test_reflexion_extends_the_react_prompt(compose_cfg):
@@ -116,12 +116,12 @@ def test_prompt_typos_fail_at_composition(compose_cfg, override):
         compose_cfg("agent=react", override)
 
 
-def test_an_agent_refuses_another_agents_prompt(compose_cfg):
+def test_an_agent_refuses_another_agents_prompt(compose_run):
     from swiftsage.agents.react import ReActAgent
 
-    cfg = compose_cfg("agent=react", "prompt=saycan_paper")
+    prompt = compose_run("agent=react", "prompt=saycan_paper").prompt
     with pytest.raises(ConfigError, match="prompt=react_paper"):
-        ReActAgent(llm=None, prompt=cfg.prompt)
+        ReActAgent(llm=None, prompt=prompt)
 
 
 def test_a_broken_template_names_its_key():
@@ -136,8 +136,8 @@ def test_a_broken_template_names_its_key():
 
 
 @pytest.fixture
-def writer(compose_cfg):
-    prompt = compose_cfg("agent=react").prompt
+def writer(compose_run):
+    prompt = compose_run("agent=react").prompt
     templates = TemplateSet(prompt.subgoals, ("plan", "next"), "react_paper@v1")
     return SubgoalWriter(prompt.subgoals, templates)
 
@@ -174,8 +174,8 @@ def test_an_action_no_phrase_covers_falls_back(writer):
     assert writer.phrase("move metal pot to stove") == "put the metal pot in the stove"
 
 
-def test_demos_are_the_shortest_train_runs_with_thoughts(compose_cfg):
-    prompt = compose_cfg("agent=react").prompt
+def test_demos_are_the_shortest_train_runs_with_thoughts(compose_run):
+    prompt = compose_run("agent=react").prompt
     demos = demos_from_config(TRAJECTORIES, prompt)
     first, second = demos.for_task("2-1")
     assert (first.variation, second.variation) == (1, 0)  # 18 steps before 22
@@ -186,29 +186,28 @@ def test_demos_are_the_shortest_train_runs_with_thoughts(compose_cfg):
     assert demos.for_task("4-2") == ()  # no train shard for it: no example, a warning
 
 
-def test_saycan_demos_have_no_thoughts_and_respect_max_steps(compose_cfg):
-    prompt = compose_cfg("agent=saycan", "prompt.demos.max_steps=20").prompt
+def test_saycan_demos_have_no_thoughts_and_respect_max_steps(compose_run):
+    prompt = compose_run("agent=saycan", "prompt.demos.max_steps=20").prompt
     [only] = demos_from_config(TRAJECTORIES, prompt).for_task("2-1")
     assert not any(t.thought for t in only.turns)
     assert only.actions == 14  # 18 steps, of which 4 open doors (skipped)
-    cut = compose_cfg("agent=saycan", "prompt.demos.max_steps=5").prompt
+    cut = compose_run("agent=saycan", "prompt.demos.max_steps=5").prompt
     [short] = demos_from_config(TRAJECTORIES, cut).for_task("2-1")
     assert short.truncated and short.actions == 5
 
 
-def test_missing_trajectories_say_how_to_make_them(compose_cfg, tmp_path):
-    prompt = compose_cfg("agent=react").prompt
+def test_missing_trajectories_say_how_to_make_them(compose_run, tmp_path):
+    prompt = compose_run("agent=react").prompt
     with pytest.raises(ConfigError, match="recipe=prepare"):
         TrajectoryDemos(tmp_path / "none", prompt.demos)
 
 
-def test_the_store_copy_feeds_the_factory_path(compose_cfg, tmp_path):
-    from swiftsage.agents.factory import PARTS
-    from swiftsage.data.prepare import trajectory_store_dir
+def test_the_store_copy_feeds_the_factory_path(compose_run, tmp_path):
+    from swiftsage.agents.config import Part
 
-    cfg = compose_cfg("agent=react", f"paths.artifacts={tmp_path}")
-    shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path, cfg.data, cfg.env))
-    assert len(PARTS["demos"](cfg).for_task("2-1")) == 2
+    run = compose_run("agent=react", f"paths.artifacts={tmp_path}")
+    shutil.copytree(TRAJECTORIES, run.trajectories)
+    assert len(run.parts().build([Part.demos])["demos"].for_task("2-1")) == 2
 
 
 # -- parsing and grounding ---------------------------------------------------------------

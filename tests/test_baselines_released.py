@@ -19,7 +19,7 @@ from swiftsage.baselines.released import (
 )
 from swiftsage.baselines.transcript import cut_demos, fit
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.session import settings_from, step_limit_of
+from swiftsage.evaluate.session import step_limit_of
 
 LOOK = "This room is called the kitchen. In it, you see: a red apple, a stove, a table"
 VALID = (
@@ -210,6 +210,11 @@ def test_every_rules_preset_composes_and_builds(compose_cfg, agent, preset):
     assert (cfg.agent.rules.loop_stop is not None) == original
 
 
+def limit_of(run) -> int:
+    """The step limit a run's episodes get (the agent's own, else eval's)."""
+    return step_limit_of(run.eval, run.agent)
+
+
 @pytest.mark.parametrize(
     ("experiment", "preset"),
     [
@@ -219,13 +224,13 @@ def test_every_rules_preset_composes_and_builds(compose_cfg, agent, preset):
         ("swift_only", "swift_only_original"),
     ],
 )  # fmt: skip
-def test_the_baseline_experiments_use_the_released_rules(compose_cfg, experiment, preset):
-    cfg = compose_cfg(f"+experiment={experiment}")
-    assert cfg.agent.rules.name == preset and step_limit_of(cfg) == 100
-    back = compose_cfg(
+def test_the_baseline_experiments_use_the_released_rules(compose_run, experiment, preset):
+    run = compose_run(f"+experiment={experiment}")
+    assert run.agent.rules.name == preset and limit_of(run) == 100
+    back = compose_run(
         f"+experiment={experiment}", f"agent/rules={preset[: -len('original')]}paper"
     )
-    assert step_limit_of(back) == 300 and back.agent.rules.loop_stop is None
+    assert limit_of(back) == 300 and back.agent.rules.loop_stop is None
 
 
 def test_the_context_window_follows_the_llm(compose_cfg):
@@ -271,16 +276,16 @@ def test_one_override_flips_one_rule(compose_cfg, override, key, value):
     assert changed == {key} and cfg.agent.build.grounding[key] == value
 
 
-def test_rule_flags_reach_the_agents(compose_cfg):
-    cfg = compose_cfg(
+def test_rule_flags_reach_the_agents(compose_run, settings_of):
+    run = compose_run(
         "+experiment=react_gpt4",
         "agent.rules.loop_stop=null",
         "agent.rules.think_turns_count=false",
         "agent.rules.step_limit=null",
     )
-    assert cfg.agent.build.loop_stop is None and cfg.agent.build.think_turns_count is False
-    assert step_limit_of(cfg) == 300
-    assert settings_from(compose_cfg("+experiment=react_gpt4")).resolve_ambiguity is False
+    assert run.agent.build.loop_stop is None and run.agent.build.think_turns_count is False
+    assert limit_of(run) == 300
+    assert settings_of("+experiment=react_gpt4").resolve_ambiguity is False
 
 
 @pytest.mark.parametrize(
@@ -300,9 +305,9 @@ def test_an_unknown_preset_lists_the_valid_ones(compose_cfg):
         compose_cfg("agent=react", "agent/rules=react_faithful")
 
 
-def test_the_agent_step_limit_overrides_eval_and_is_checked(compose_cfg):
-    assert step_limit_of(compose_cfg("agent=react", "eval.step_limit=40")) == 40
-    assert step_limit_of(compose_cfg("agent=react", "agent.rules.step_limit=7")) == 7
-    assert step_limit_of(compose_cfg("agent=swiftsage", "eval=smoke")) == 30  # no agent limit
+def test_the_agent_step_limit_overrides_eval_and_is_checked(compose_run):
+    assert limit_of(compose_run("agent=react", "eval.step_limit=40")) == 40
+    assert limit_of(compose_run("agent=react", "agent.rules.step_limit=7")) == 7
+    assert limit_of(compose_run("agent=swiftsage", "eval=smoke")) == 30  # no agent limit
     with pytest.raises(ConfigError, match=r"agent\.step_limit"):
-        step_limit_of(compose_cfg("agent=react", "agent.rules.step_limit=0"))
+        limit_of(compose_run("agent=react", "agent.rules.step_limit=0"))

@@ -9,8 +9,8 @@ import pytest
 from llm_server import Reply
 from recipes.bundle import bundle
 from recipes.evaluate import evaluate
+from recipes.verify import replay_bundle
 from swiftsage.evaluate.bundle import EPISODES, MANIFEST, RESPONSES, BundleError, read_bundle
-from swiftsage.evaluate.verify import verify_bundle
 
 PLAN = "Q1: the task is to find a non-living thing.\nQ2: go to the kitchen."
 
@@ -56,7 +56,7 @@ def test_a_bundle_replays_exactly_and_tampering_is_found(swiftsage_run, compose_
     assert manifest.episodes == 2 and manifest.responses >= 2 and manifest.missing_responses == 0
     assert manifest.swift["sha256"] and manifest.versions["scienceworld"]
     assert manifest.demo_tasks == ["4-2"]
-    clean = verify_bundle(path, tmp_path / "clean")
+    clean = replay_bundle(path, tmp_path / "clean")
     assert [c.matched for c in clean.checks] == [True, True], clean.markdown()
     assert not clean.simulator_differs
 
@@ -76,7 +76,7 @@ def test_a_bundle_replays_exactly_and_tampering_is_found(swiftsage_run, compose_
             return "".join(line + "\n" for line in kept).encode()
         return data
 
-    tampered = verify_bundle(_rewrite(path, tmp_path / "t.tar.gz", tamper), tmp_path / "t")
+    tampered = replay_bundle(_rewrite(path, tmp_path / "t.tar.gz", tamper), tmp_path / "t")
     bad_obs, missing = tampered.checks
     assert not bad_obs.matched and bad_obs.mismatch.startswith("step 3: observation differs")
     assert not missing.matched
@@ -118,6 +118,6 @@ def test_another_simulator_version_is_flagged(swiftsage_run, compose_cfg, tmp_pa
         manifest["versions"]["scienceworld"] = "1.0.0"
         return json.dumps(manifest).encode()
 
-    report = verify_bundle(_rewrite(path, tmp_path / "old.tar.gz", older), tmp_path / "v")
+    report = replay_bundle(_rewrite(path, tmp_path / "old.tar.gz", older), tmp_path / "v")
     assert report.simulator_differs and "ScienceWorld 1.0.0" in report.markdown()
     assert len(report.checks) == 2  # still replayed and reported episode by episode

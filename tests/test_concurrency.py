@@ -15,7 +15,7 @@ import pytest
 
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.data.prepare import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import RunRecords
 from swiftsage.evaluate.report import render_report
@@ -45,7 +45,7 @@ def react_overrides(server, out: Path, *extra: str) -> list[str]:
 
 def with_demos(cfg, out: Path):
     """ReAct's demonstrations: the train trajectories of task 2-1 in ``tests/data``."""
-    store = trajectory_store_dir(out / "art", cfg.data, cfg.env)
+    store = RunConfig.of(cfg).trajectories
     if not store.exists():
         shutil.copytree(TRAJECTORIES, store)
     return cfg

@@ -4,6 +4,13 @@ from pathlib import Path
 
 import pytest
 from hydra.errors import ConfigCompositionException, MissingConfigException
+from omegaconf import DictConfig, OmegaConf
+
+from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
+from swiftsage.data.config import DataConfig
+from swiftsage.env.config import EnvConfig
+from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.swift.config import ModelConfig
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -136,3 +143,30 @@ def test_every_agent_rules_preset_composes_and_builds(compose_cfg, option):
     cfg = compose_cfg(f"agent={agent}", f"agent/rules={option}")
     assert cfg.agent.name == agent and cfg.agent.rules.name == option
     assert callable(instantiate(cfg.agent.build))
+
+
+def held_values(node: DictConfig, path: str = "") -> list[str]:
+    """The keys of a schema that hold a value (not ``MISSING``), nested schemas walked."""
+    held = []
+    for key in node:
+        if OmegaConf.is_missing(node, key):
+            continue
+        child = node[key]
+        if isinstance(child, DictConfig) and OmegaConf.get_type(child) not in (dict, None):
+            held += held_values(child, f"{path}{key}.")
+        else:
+            held.append(f"{path}{key}")
+    return held
+
+
+# the defaults no YAML option sets: every task; no released rules under the paper's switch
+SCHEMA_DEFAULTS = {DataConfig: ["tasks"], EvalConfig: ["tasks"], SwitchConfig: ["original"]}
+
+
+@pytest.mark.parametrize(
+    "schema",
+    [EnvConfig, DataConfig, ModelConfig, EvalConfig, SwitchConfig, ExplorerConfig,
+     *AGENT_SCHEMAS.values()],
+)  # fmt: skip
+def test_a_value_the_yaml_sets_is_not_in_the_schema_too(schema):
+    assert held_values(OmegaConf.structured(schema)) == SCHEMA_DEFAULTS.get(schema, [])

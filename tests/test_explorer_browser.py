@@ -9,6 +9,7 @@ import pytest
 from llm_server import Reply, ScriptedLLMServer
 from recipes.evaluate import evaluate
 from recipes.report import report
+from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.explorer.headless import headless_page
 from swiftsage.evaluate.records import EpisodeLog
@@ -107,7 +108,8 @@ def test_the_explorer_opens_and_shows_the_records(quickstart_runs, tmp_path):
 
         page.click("#back")
         # the tag filter offers exactly the tags the rules give the records, and filters by them
-        rules = TagRules.from_config(cfg.explorer, cfg.eval.step_limit)
+        typed = RunConfig.of(cfg)
+        rules = TagRules.from_config(typed.explorer, typed.eval.step_limit)
         tags = {r.task_id: {t.name for t in episode_tags(r, rules)} for r in records}
         offered = page.locator("#f-tag option").evaluate_all("os => os.map(o => o.value)")
         assert set(offered) == {"", *set().union(*tags.values())}

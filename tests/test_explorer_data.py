@@ -8,7 +8,7 @@ import re
 
 from omegaconf import OmegaConf
 
-from swiftsage.config.schema import ExplorerConfig
+from shipped import shipped
 from swiftsage.evaluate.explorer import write_explorer
 from swiftsage.evaluate.explorer.data import (
     episode_detail,
@@ -162,7 +162,7 @@ def test_trials_and_the_summary():
     detail = episode_detail(rec)
     assert [s["trial"] for s in detail["steps"]] == [0, 1, 1]
     assert detail["trials"][0]["reflection"] == "go faster"
-    summary = episode_summary(rec, TagRules(step_limit=300))
+    summary = episode_summary(rec, TagRules.from_config(shipped().explorer, step_limit=300))
     assert summary["modules"] == {"swift": 1, "sage": 2} and summary["mix"] == "sage+swift"
     assert summary["tokens"] == 3 * 920 and summary["cost_usd"] == 0.006
     assert (summary["length_class"], summary["steps"], summary["tags"]) == ("S", 3, [])
@@ -187,7 +187,7 @@ def test_the_page_embeds_every_episode_and_escapes_markup(tmp_path):
     log = EpisodeLog(folder / "episodes.jsonl")
     log.append(episode([swift("go to hallway", [True, True]), hostile]))
     log.append(EpisodeRecord("7-1", 2, "swiftsage", "h", "error", 0, (), error="E: </script>"))
-    page = write_explorer(folder, OmegaConf.structured(ExplorerConfig)).read_text()
+    page = write_explorer(folder, shipped().explorer).read_text()
     assert page.count("</script>") == 2 and PLACEHOLDER not in page
     payload = re.search(r'id="explorer-data" type="application/json">(.*?)</script>', page, re.S)
     data = json.loads(payload.group(1))

@@ -4,14 +4,15 @@ answers, a budget stop, and how a buffered Sage action was sent."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.swift_only import ground_buffered
-from swiftsage.env import EnvPool
+from swiftsage.env import open_pool
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import EvalSettings, Evaluator
+from swiftsage.evaluate.runner import Evaluator
 from swiftsage.llm.errors import BudgetExceeded
 
 
@@ -35,12 +36,14 @@ class AmbiguousThenBroke(Scripted):
     actions = ("teleport to kitchen", "pick up substance")
 
 
-def test_ambiguity_answers_and_a_budget_stop_are_recorded(tmp_path):
+def test_ambiguity_answers_and_a_budget_stop_are_recorded(tmp_path, compose_run, env_config,
+                                                          settings_of):  # fmt: skip
     log = EpisodeLog(tmp_path / "episodes.jsonl")
-    with EnvPool(1) as pool:
+    settings = replace(settings_of("eval.step_limit=10"), batch_swift=True)
+    with open_pool(env_config, workers=1, worlds_per_jvm=1) as pool:
         summary = Evaluator(
             pool, AmbiguousThenBroke, agent_name="scripted", config_hash="h", episode_log=log,
-            settings=EvalSettings(step_limit=10), progress=False,
+            settings=settings, progress=False,
         ).run([("1-1", 0)])  # fmt: skip
     assert summary.stopped and summary.errors == 1
     (record,) = list(EpisodeLog(tmp_path / "episodes.jsonl"))
@@ -49,7 +52,8 @@ def test_ambiguity_answers_and_a_budget_stop_are_recorded(tmp_path):
     assert "ambiguity" not in record.steps[0].info
     asked = record.steps[1].info
     assert asked["ambiguity"].startswith("Ambiguous request") and asked["ambiguity_choice"] == "0"
-    names = [t.name for t in episode_tags(record, TagRules(step_limit=10))]
+    rules = TagRules.from_config(compose_run().explorer, step_limit=10)
+    names = [t.name for t in episode_tags(record, rules)]
     assert names == ["budget_stop", "ambiguity", "error"]
 
 

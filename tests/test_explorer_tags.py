@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 from hydra.errors import ConfigCompositionException
 
+from shipped import shipped
 from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.records import EpisodeRecord, StepLog, TrialRecord
 
@@ -21,7 +24,8 @@ def record(steps, status="finished", score=None, **extra) -> EpisodeRecord:
 
 
 def tags(rec: EpisodeRecord, **rules) -> dict[str, tuple[int | None, str]]:
-    found = episode_tags(rec, TagRules(step_limit=rules.pop("step_limit", 300), **rules))
+    shipped_rules = TagRules.from_config(shipped().explorer, step_limit=300)
+    found = episode_tags(rec, replace(shipped_rules, **rules))
     return {t.name: (t.step, t.detail) for t in found}
 
 

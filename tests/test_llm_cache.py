@@ -95,11 +95,11 @@ def test_in_memory_budget_counts_tokens_and_dollars():
     assert budget.spent.tokens == 50
 
 
-def test_a_cache_only_llm_answers_from_the_cache_or_names_the_missing_key(tmp_path, compose_cfg):
+def test_a_cache_only_llm_answers_from_the_cache_or_names_the_missing_key(tmp_path, compose_run):
     from swiftsage.llm import LLM
     from swiftsage.llm.errors import CacheMiss
 
-    cfg = compose_cfg("llm=gpt4", "llm.cache_only=true", f"llm.cache_dir={tmp_path}")
+    cfg = compose_run("llm=gpt4", "llm.cache_only=true", f"llm.cache_dir={tmp_path}")
     llm = LLM.from_config(cfg.llm)  # no OPENAI_API_KEY needed: it never calls out
     messages = [{"role": "user", "content": "hi"}]
     with pytest.raises(CacheMiss) as missing:

@@ -48,24 +48,24 @@ def test_llm_typos_fail_at_composition(compose_cfg, override):
 
 
 @pytest.mark.parametrize("option", sorted(KEYED))
-def test_a_missing_key_fails_early_naming_the_variable(compose_cfg, monkeypatch, option):
+def test_a_missing_key_fails_early_naming_the_variable(compose_run, monkeypatch, option):
     monkeypatch.delenv(KEYED[option], raising=False)
-    cfg = compose_cfg(f"llm={option}")
+    cfg = compose_run(f"llm={option}")
     with pytest.raises(MissingCredentials, match=KEYED[option]) as info:
         LLM.from_config(cfg.llm)
     assert f"llm={option}" in str(info.value)
 
 
 @pytest.mark.parametrize("option", ["ollama", "vllm", "smollm2_local"])
-def test_local_options_need_no_key(compose_cfg, tmp_path, option):
-    cfg = compose_cfg(f"llm={option}", f"paths.artifacts={tmp_path}")
+def test_local_options_need_no_key(compose_run, tmp_path, option):
+    cfg = compose_run(f"llm={option}", f"paths.artifacts={tmp_path}")
     llm = LLM.from_config(cfg.llm)
     assert llm.model == cfg.llm.model
     assert llm.cache is not None and llm.cache.folder == tmp_path / "llm_cache"
 
 
-def test_cache_false_disables_the_cache(compose_cfg, llm_server, tmp_path):
-    cfg = compose_cfg(
+def test_cache_false_disables_the_cache(compose_run, llm_server, tmp_path):
+    cfg = compose_run(
         "llm=vllm",
         "llm.cache=false",
         f"llm.api_base={llm_server.base_url}",
@@ -87,10 +87,10 @@ def test_the_cache_refuses_the_package_folder():
 
 
 def test_keys_are_sent_but_never_logged_cached_or_saved(
-    compose_cfg, llm_server, tmp_path, monkeypatch, caplog
+    compose_run, llm_server, tmp_path, monkeypatch, caplog
 ):
     monkeypatch.setenv("SWIFTSAGE_TEST_API_KEY", SECRET)
-    cfg = compose_cfg(
+    cfg = compose_run(
         "llm=vllm",
         "llm.api_key_env=SWIFTSAGE_TEST_API_KEY",
         f"llm.api_base={llm_server.base_url}",
@@ -105,7 +105,7 @@ def test_keys_are_sent_but_never_logged_cached_or_saved(
     assert SECRET not in repr(llm)
     cache_bytes = b"".join(p.read_bytes() for p in (tmp_path / "llm_cache").iterdir())
     assert SECRET.encode() not in cache_bytes
-    saved = OmegaConf.to_yaml(OmegaConf.create(redact_secrets(cfg)))
+    saved = OmegaConf.to_yaml(OmegaConf.create(cfg.saved))  # redact_secrets of the config
     assert SECRET not in saved and "SWIFTSAGE_TEST_API_KEY" in saved
 
 

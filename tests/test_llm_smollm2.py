@@ -15,8 +15,8 @@ from swiftsage.sage import Sage
 pytestmark = pytest.mark.slow
 
 
-def test_smollm2_runs_sage_offline_and_replays_from_the_cache(compose_cfg, tmp_path):
-    cfg = compose_cfg("llm=smollm2_local", f"paths.artifacts={tmp_path}", "llm.max_tokens=96")
+def test_smollm2_runs_sage_offline_and_replays_from_the_cache(compose_run, tmp_path):
+    cfg = compose_run("llm=smollm2_local", f"paths.artifacts={tmp_path}", "llm.max_tokens=96")
     sage = Sage.from_config(LLM.from_config(cfg.llm), cfg.prompt, DEMO_STORE)
     state = episode_state()
     plan = sage.plan(state)

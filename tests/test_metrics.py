@@ -1,6 +1,7 @@
 """Metrics, intervals, scoring options, protocols, run labels and provenance."""
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -9,15 +10,14 @@ from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
 from recipes.evaluate import run_identity
-from swiftsage.env import EnvPool
+from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.metrics import Bootstrap, BootstrapSettings, episode_metrics
 from swiftsage.evaluate.provenance import PROVENANCE_FILE, current_versions, record_provenance
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
 from swiftsage.evaluate.report import Run, distinguishing_labels, paired_comparison, render_report
 from swiftsage.evaluate.results import Scoring, results_csv, results_markdown, summarize
-from swiftsage.evaluate.runner import EvalSettings
-from swiftsage.evaluate.session import select_episodes, settings_from
+from swiftsage.evaluate.session import select_episodes
 from swiftsage.evaluate.sweep import RUN_POINTER, write_summary
 from swiftsage.tasks import TASKS
 
@@ -119,37 +119,36 @@ def _eto_pairs(split):
     return pairs, limits
 
 
-def test_the_eto_protocols_list_exactly_etos_episodes_and_step_limits(compose_cfg):
+def test_the_eto_protocols_list_exactly_etos_episodes_and_step_limits(compose_cfg, settings_of):
     for split, count in (("test", 211), ("dev", 194)):
         cfg = compose_cfg(f"eval=eto_{split}")
         pairs, limits = _eto_pairs(split)
         listed = sorted((t, v) for t, vs in cfg.eval.episodes.items() for v in vs)
         assert listed == pairs and len(listed) == count
         assert len({t for t, _ in listed}) == 24
-        settings = settings_from(cfg)
+        settings = settings_of(f"eval=eto_{split}")
         assert {t: settings.limit_for(t) for t in limits} == limits
     assert compose_cfg("eval=test_all").eval.variations_per_task is None
-    own = settings_from(compose_cfg("++eval.step_limits={4-2: 15}", "eval.limit_moves=false"))
+    own = settings_of("++eval.step_limits={4-2: 15}", "eval.limit_moves=false")
     assert (own.limit_for("4-2"), own.limit_for("1-1"), own.limit_moves) == (15, 300, False)
     with pytest.raises(ConfigError, match="9-9"):
-        settings_from(compose_cfg("++eval.step_limits={9-9: 15}"))
+        settings_of("++eval.step_limits={9-9: 15}")
 
 
-def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_cfg):
-    cfg = compose_cfg("eval=eto_test")
-    with EnvPool(1) as pool:
-        chosen = select_episodes(pool, cfg)
+def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_run, env_config):
+    with open_pool(env_config, workers=1, worlds_per_jvm=1) as pool:
+        chosen = select_episodes(pool, compose_run("eval=eto_test").eval)
         assert sorted(chosen) == _eto_pairs("test")[0]
-        outside = compose_cfg("eval=eto_test", "eval.episodes={4-2: [0]}")
+        outside = compose_run("eval=eto_test", "eval.episodes={4-2: [0]}").eval
         with pytest.raises(ConfigError, match="not in the test split"):
             select_episodes(pool, outside)
 
 
-def test_per_task_step_limits_fall_back_to_the_protocol_limit():
-    settings = EvalSettings(step_limit=300, step_limits={"4-2": 15})
+def test_per_task_step_limits_fall_back_to_the_protocol_limit(settings_of):
+    settings = replace(settings_of("eval.step_limit=300"), step_limits={"4-2": 15})
     assert settings.limit_for("4-2") == 15 and settings.limit_for("1-1") == 300
     assert settings.move_limit_for("4-2") == 15  # the simulator's moves count too
-    actions_only = EvalSettings(step_limit=300, step_limits={"4-2": 15}, limit_moves=False)
+    actions_only = replace(settings, limit_moves=False)
     assert actions_only.limit_for("4-2") == 15 and actions_only.move_limit_for("4-2") > 10**9
 
 

@@ -6,13 +6,14 @@ import subprocess
 import sys
 import textwrap
 import time
+from dataclasses import asdict, replace
 from pathlib import Path
 
 import psutil
 import pytest
 
 import pool_jobs
-from swiftsage.env import EnvPool
+from swiftsage.env import open_pool
 
 
 def _gone(pid: int) -> bool:
@@ -23,8 +24,8 @@ def _gone(pid: int) -> bool:
 
 
 @pytest.fixture(scope="module")
-def pool():
-    with EnvPool(2, max_attempts=2) as p:
+def pool(env_config):
+    with open_pool(replace(env_config, max_attempts=2), workers=2, worlds_per_jvm=1) as p:
         yield p
 
 
@@ -62,8 +63,8 @@ def test_a_bug_in_a_job_is_reported_with_its_traceback(pool):
     assert again.ok
 
 
-def test_close_stops_every_jvm():
-    with EnvPool(2) as pool:
+def test_close_stops_every_jvm(env_config):
+    with open_pool(env_config, workers=2, worlds_per_jvm=1) as pool:
         pids = [
             r.value for r in pool.map_unordered(pool_jobs.jvm_pid, [(i, None) for i in range(4)])
         ]
@@ -71,21 +72,21 @@ def test_close_stops_every_jvm():
     assert all(_gone(worker) and _gone(jvm) for worker, jvm in pids)
 
 
-def test_ctrl_c_closes_every_jvm(tmp_path):
+def test_ctrl_c_closes_every_jvm(tmp_path, env_config):
     script = textwrap.dedent(
         """
         import sys
         sys.path.insert(0, {tests!r})
         import pool_jobs
-        from swiftsage.env import EnvPool
+        from swiftsage.env import EnvConfig, open_pool
         if __name__ == "__main__":
-            with EnvPool(2) as pool:
+            with open_pool(EnvConfig(**{env!r}), workers=2, worlds_per_jvm=1) as pool:
                 jobs = [(0, None), (1, None)]
                 pids = [r.value for r in pool.map_unordered(pool_jobs.jvm_pid, jobs)]
                 print(" ".join(str(p) for pair in pids for p in pair), flush=True)
                 list(pool.map_unordered(pool_jobs.sleep, [(0, 60.0), (1, 60.0)]))
         """
-    ).format(tests=str(Path(pool_jobs.__file__).parent))
+    ).format(tests=str(Path(pool_jobs.__file__).parent), env=asdict(env_config))
     (tmp_path / "script.py").write_text(script)
     proc = subprocess.Popen(
         [sys.executable, str(tmp_path / "script.py")],

@@ -11,9 +11,10 @@ import pytest
 from datasets import load_from_disk
 
 from recipes.prepare import prepare
+from swiftsage.config.paths import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.data.build import build_dataset
 from swiftsage.data.formats import V4Formatter
-from swiftsage.data.prepare import dataset_dir, trajectory_store_dir
 from swiftsage.data.selection import StepFilter
 from swiftsage.data.trajectories import TrajectoryStore
 
@@ -31,7 +32,7 @@ def tiny(compose_cfg, tmp_path_factory):
 
 def test_tiny_dataset_has_the_expected_fields_and_counts(tiny):
     cfg, artifacts, prepared = tiny
-    assert prepared.path == dataset_dir(artifacts, cfg.data, cfg.env)
+    assert prepared.path == RunConfig.of(cfg).dataset
     dataset = load_from_disk(str(prepared.path / "dataset"))
     assert list(dataset) == ["train", "dev"]
     assert dataset["train"].column_names == ["input", "target", "task_id", "variation", "step"]
@@ -49,8 +50,8 @@ def test_tiny_dataset_has_the_expected_fields_and_counts(tiny):
 
 
 def test_every_trajectory_reached_100_and_records_the_state_before_each_action(tiny):
-    cfg, artifacts, _ = tiny
-    trajectories = list(TrajectoryStore(trajectory_store_dir(artifacts, cfg.data, cfg.env)))
+    cfg, _, _ = tiny
+    trajectories = list(TrajectoryStore(RunConfig.of(cfg).trajectories))
     assert len(trajectories) == 18
     for trajectory in trajectories:
         assert trajectory.status == "success" and trajectory.final_score == 100
@@ -77,8 +78,8 @@ def test_changing_k_reuses_the_collected_trajectories(tiny, compose_cfg):
 
 
 def test_incomplete_replays_are_counted_and_left_out(tiny):
-    cfg, artifacts, _ = tiny
-    store = TrajectoryStore(trajectory_store_dir(artifacts, cfg.data, cfg.env))
+    cfg, _, _ = tiny
+    store = TrajectoryStore(RunConfig.of(cfg).trajectories)
     trajectories = list(store)
     broken = trajectories[0].__class__(**{**trajectories[0].__dict__, "status": "incomplete"})
     selection = (
@@ -108,7 +109,7 @@ def _shard_lines(root: Path) -> int:
 
 
 def test_resume_after_a_kill_gives_the_same_shards(tiny, tmp_path):
-    cfg, artifacts, _ = tiny
+    cfg, _, _ = tiny
     overrides = ("data=tiny", f"paths.artifacts={tmp_path}", f"paths.outputs={tmp_path}/out")
     killed = _run(*overrides, start_new_session=True)
     deadline = time.monotonic() + 120
@@ -123,8 +124,9 @@ def test_resume_after_a_kill_gives_the_same_shards(tiny, tmp_path):
     out, err = resumed.communicate(timeout=300)
     assert resumed.returncode == 0, err
 
-    expected = trajectory_store_dir(artifacts, cfg.data, cfg.env)
-    got = trajectory_store_dir(tmp_path, cfg.data, cfg.env)
+    typed = RunConfig.of(cfg)
+    expected = typed.trajectories
+    got = trajectory_store_dir(tmp_path, typed.data, typed.env)
     shards = sorted(p.relative_to(expected) for p in expected.glob("*/*.jsonl"))
     assert shards == sorted(p.relative_to(got) for p in got.glob("*/*.jsonl"))
     for shard in shards:

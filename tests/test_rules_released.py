@@ -1,8 +1,10 @@
 """The released code's rules as pure functions, rule by rule (ORIGINAL_CODE.md B, D)."""
 
+from dataclasses import replace
+
 import pytest
 
-from swiftsage.config.schema import OriginalSwitchConfig
+from shipped import shipped
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.rules import buffer as buf
 from swiftsage.rules.repair import substance_container, try_to_replace
@@ -18,9 +20,10 @@ from swiftsage.rules.switching import (
     top_fallback,
     waits_again,
 )
-from swiftsage.rules.valid import FilterRules, filter_valid_actions
+from swiftsage.rules.valid import filter_valid_actions
 
-RULES = OriginalSwitchConfig()
+RULES = shipped("switch=original").switch.original  # the released rules, as shipped
+FILTER = RULES.valid_filter
 NOT_FORCED = Forcing(False, False, None)
 FIND_TASK = "Your task is to find a(n) non-living thing. First, focus on the thing."
 BOIL_TASK = "Your task is to boil water. First, focus on the substance."
@@ -36,7 +39,7 @@ def member(*actions):
 def test_the_filter_adds_doors_and_waits_and_removes_agent_air_rooms_and_closing():
     raw = ["focus on agent", "focus on air", "focus on kitchen", "close door to kitchen",
            "look at door", "open door to kitchen", "look around"]  # fmt: skip
-    valid = filter_valid_actions(raw, "1-1", BOIL_TASK, FilterRules())
+    valid = filter_valid_actions(raw, "1-1", BOIL_TASK, FILTER)
     assert {"wait", "wait1", "open door to living room", "open door to green house"} <= set(valid)
     assert "look around" in valid and "open door to kitchen" in valid
     for gone in ("focus on agent", "focus on air", "focus on kitchen", "close door to kitchen",
@@ -47,10 +50,10 @@ def test_the_filter_adds_doors_and_waits_and_removes_agent_air_rooms_and_closing
 def test_focus_and_examine_need_a_word_of_the_task_stopwords_included():
     raw = ["focus on water", "focus on chair", "focus on cup in sink", "examine chair",
            "examine substance"]  # fmt: skip
-    valid = filter_valid_actions(raw, "1-1", BOIL_TASK + " It is in the kitchen.", FilterRules())
+    valid = filter_valid_actions(raw, "1-1", BOIL_TASK + " It is in the kitchen.", FILTER)
     assert "focus on water" in valid and "focus on chair" not in valid
     assert "focus on cup in sink" in valid  # "in" is a word of the task [Q-4]
-    no_stopwords = FilterRules(overlap_ignored_words=["in", "the", "on"])
+    no_stopwords = replace(FILTER, overlap_ignored_words=["in", "the", "on"])
     strict = filter_valid_actions(raw, "1-1", BOIL_TASK + " It is in the kitchen.", no_stopwords)
     assert "focus on cup in sink" not in strict and "focus on water" in strict
     assert "examine substance" in valid and "examine chair" not in valid
@@ -58,11 +61,11 @@ def test_focus_and_examine_need_a_word_of_the_task_stopwords_included():
 
 def test_the_filters_exemptions_are_per_task():
     raw = ["focus on chair", "examine chair"]
-    find = filter_valid_actions(raw, "4-2", FIND_TASK, FilterRules())  # find-*: focus exempt
+    find = filter_valid_actions(raw, "4-2", FIND_TASK, FILTER)  # find-*: focus exempt
     assert "focus on chair" in find and "examine chair" not in find
-    plane = filter_valid_actions(raw, "9-1", FIND_TASK, FilterRules())  # inclined plane
+    plane = filter_valid_actions(raw, "9-1", FIND_TASK, FILTER)  # inclined plane
     assert "examine chair" in plane and "focus on chair" not in plane
-    off = filter_valid_actions(raw, "1-1", FIND_TASK, FilterRules(focus_overlap=False))
+    off = filter_valid_actions(raw, "1-1", FIND_TASK, replace(FILTER, focus_overlap=False))
     assert "focus on chair" in off
 
 
@@ -236,9 +239,7 @@ def test_nothing_in_an_observation_is_a_failure_under_original_not_under_paper()
     assert is_failure("You cannot do that.", RULES.failure_exact, RULES.failure_substrings)
     assert is_failure("No known action matches that input.", RULES.failure_exact, [])
     assert not is_failure("The door is now open.", RULES.failure_exact, RULES.failure_substrings)
-    from swiftsage.config.schema import SwitchConfig
-
-    assert not PhraseMatcher(SwitchConfig().exception_phrases)(look)
+    assert not PhraseMatcher(shipped("switch=paper").switch.exception_phrases)(look)
 
 
 def test_the_focus_count_is_the_tables_or_the_descriptions():

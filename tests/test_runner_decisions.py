@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.env import EnvPool
+from swiftsage.env import open_pool
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import EvalSettings, Evaluator
+from swiftsage.evaluate.runner import Evaluator
 
 
 class RankedProposer:
@@ -35,12 +36,14 @@ class LookTwiceThenStop:
         return Decision(candidates[0], "swift")
 
 
-def test_candidates_are_recorded_and_an_agent_can_end_its_episode(tmp_path):
+def test_candidates_are_recorded_and_an_agent_can_end_its_episode(tmp_path, env_config,
+                                                                  settings_of):  # fmt: skip
     log = EpisodeLog(tmp_path / "episodes.jsonl")
-    with EnvPool(1) as pool:
+    settings = replace(settings_of(), batch_swift=True)
+    with open_pool(env_config, workers=1, worlds_per_jvm=1) as pool:
         summary = Evaluator(
             pool, LookTwiceThenStop, agent_name="looker", config_hash="h", episode_log=log,
-            settings=EvalSettings(), policy=RankedProposer(), progress=False,
+            settings=settings, policy=RankedProposer(), progress=False,
         ).run([("4-2", 0)])  # fmt: skip
     assert summary.finished == 1
     (record,) = list(EpisodeLog(tmp_path / "episodes.jsonl"))

@@ -9,10 +9,10 @@ import pytest
 
 from llm_server import Reply
 from sage_fixtures import DEMO_STORE, PLAN_TEXT, episode_state
-from swiftsage.data.prepare import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, Budget, BudgetExceeded, RetryConfig
-from swiftsage.sage import Sage, build_sage
+from swiftsage.sage import Sage
 
 GROUNDING = (
     "Action 1: TELEPORT(bathroom)\n"
@@ -23,9 +23,14 @@ GROUNDING = (
 
 
 @pytest.fixture
-def sage(compose_cfg, llm_server) -> Sage:
+def sage(compose_run, llm_server) -> Sage:
     llm = LLM("openai/scripted", api_base=llm_server.base_url, retry=RetryConfig(max_retries=0))
-    return Sage.from_config(llm, compose_cfg().prompt, DEMO_STORE)
+    return Sage.from_config(llm, compose_run().prompt, DEMO_STORE)
+
+
+def build_sage(cfg) -> Sage:
+    """Sage as an evaluation run builds it from its config (``agent.parts: [sage]``)."""
+    return RunConfig.of(cfg).parts().sage
 
 
 def test_plan_then_ground_gives_an_action_buffer_and_usage(sage, llm_server):
@@ -81,7 +86,7 @@ def test_only_one_reprompt(sage, llm_server):
     assert llm_server.count == 3
 
 
-def test_the_budget_stops_sage_between_calls(compose_cfg, llm_server):
+def test_the_budget_stops_sage_between_calls(compose_run, llm_server):
     llm_server.script(Reply(PLAN_TEXT, prompt_tokens=900, completion_tokens=100))
     llm = LLM(
         "openai/scripted",
@@ -89,7 +94,7 @@ def test_the_budget_stops_sage_between_calls(compose_cfg, llm_server):
         budget=Budget(max_tokens=1000),
         retry=RetryConfig(max_retries=0),
     )
-    sage = Sage.from_config(llm, compose_cfg().prompt, DEMO_STORE)
+    sage = Sage.from_config(llm, compose_run().prompt, DEMO_STORE)
     state = episode_state()
     plan = sage.plan(state)
     with pytest.raises(BudgetExceeded):
@@ -107,7 +112,7 @@ def test_build_sage_wires_config_demos_and_cache(compose_cfg, llm_server, tmp_pa
     cfg = compose_cfg(*overrides)
     with pytest.raises(ConfigError, match="recipe=prepare"):
         build_sage(cfg)
-    shutil.copytree(DEMO_STORE, trajectory_store_dir(tmp_path, cfg.data, cfg.env))
+    shutil.copytree(DEMO_STORE, RunConfig.of(cfg).trajectories)
     sage = build_sage(cfg)
     llm_server.script(Reply(PLAN_TEXT), Reply(GROUNDING))
     state = episode_state()

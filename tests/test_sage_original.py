@@ -23,9 +23,9 @@ def scripted_llm(llm_server) -> LLM:
 
 
 @pytest.fixture
-def sage(compose_cfg, llm_server) -> Sage:
+def sage(compose_run, llm_server) -> Sage:
     return Sage.from_config(
-        scripted_llm(llm_server), compose_cfg("prompt=sage_original").prompt, DEMO_STORE
+        scripted_llm(llm_server), compose_run("prompt=sage_original").prompt, DEMO_STORE
     )
 
 
@@ -58,16 +58,16 @@ def test_select_valid_rejects_a_reply_that_is_not_exactly_a_candidate(sage, llm_
     assert "goal is this: None" in llm_server.requests[0]["messages"][0]["content"]
 
 
-def test_select_valid_can_strip_the_reply(compose_cfg, llm_server):
-    prompt = compose_cfg("prompt=sage_original", "prompt.original.select.exact_reply=false").prompt
+def test_select_valid_can_strip_the_reply(compose_run, llm_server):
+    prompt = compose_run("prompt=sage_original", "prompt.original.select.exact_reply=false").prompt
     sage = Sage.from_config(scripted_llm(llm_server), prompt, DEMO_STORE)
     llm_server.script(Reply(" pick up thermometer\n"))
     state = episode_state()
     assert sage.select_valid("x", CANDIDATES, None, state.look, "").action == "pick up thermometer"
 
 
-def test_select_valid_needs_a_select_template(compose_cfg, llm_server):
-    sage = Sage.from_config(scripted_llm(llm_server), compose_cfg().prompt, DEMO_STORE)
+def test_select_valid_needs_a_select_template(compose_run, llm_server):
+    sage = Sage.from_config(scripted_llm(llm_server), compose_run().prompt, DEMO_STORE)
     with pytest.raises(ConfigError, match="prompt=sage_original"):
         sage.select_valid("x", CANDIDATES, None, "", "")
     assert llm_server.count == 0
@@ -77,10 +77,10 @@ def test_select_valid_needs_a_select_template(compose_cfg, llm_server):
 
 
 @pytest.fixture
-def offline_sage(compose_cfg) -> OriginalSage:
+def offline_sage(compose_run) -> OriginalSage:
     """Renders only: its LLM is never called."""
     llm = LLM("openai/never-called", api_base="http://127.0.0.1:9/v1")
-    return Sage.from_config(llm, compose_cfg("prompt=sage_original").prompt, DEMO_STORE)
+    return Sage.from_config(llm, compose_run("prompt=sage_original").prompt, DEMO_STORE)
 
 
 def test_planning_prompt_golden(offline_sage):
@@ -147,11 +147,11 @@ def test_golden_prompts_have_the_released_parts_in_order():
     ("exclude_last_action_room", "left_out"), [(True, "kitchen"), (False, "living room")]
 )
 def test_rooms_seen_before_leave_out_the_last_actions_room(
-    compose_cfg, exclude_last_action_room, left_out
+    compose_run, exclude_last_action_room, left_out
 ):
     """[Q-17]: after a teleport the origin room is left out, the current one listed."""
     override = f"prompt.original.plan.exclude_last_action_room={exclude_last_action_room}"
-    prompt = compose_cfg("prompt=sage_original", override).prompt
+    prompt = compose_run("prompt=sage_original", override).prompt
     sage = Sage.from_config(LLM("openai/never-called"), prompt, DEMO_STORE)
     full = original_state()
     teleported = replace(full, steps=full.steps[:6], locations=full.locations[:6])
@@ -216,9 +216,9 @@ def test_two_answers_without_actions_give_an_empty_recorded_buffer(sage, llm_ser
     assert grounding.to_dict()["actions"] == []
 
 
-def test_the_lite_plan_is_used_for_long_prompts_of_the_listed_models(compose_cfg, llm_server):
+def test_the_lite_plan_is_used_for_long_prompts_of_the_listed_models(compose_run, llm_server):
     def plan_request(*overrides: str) -> str:
-        prompt = compose_cfg("prompt=sage_original", *overrides).prompt
+        prompt = compose_run("prompt=sage_original", *overrides).prompt
         sage = Sage.from_config(scripted_llm(llm_server), prompt, DEMO_STORE)
         llm_server.script(Reply(PLAN_TEXT))
         sage.plan(original_state())
@@ -234,13 +234,13 @@ def test_the_lite_plan_is_used_for_long_prompts_of_the_listed_models(compose_cfg
 # demonstrations (C4) from our own train trajectories
 
 
-def test_demonstrations_are_built_from_our_train_trajectories(compose_cfg, prepared_tiny):
+def test_demonstrations_are_built_from_our_train_trajectories(compose_run, prepared_tiny):
+    from swiftsage.config.paths import trajectory_store_dir
     from swiftsage.data.demos import shortest_successes
-    from swiftsage.data.prepare import trajectory_store_dir
     from swiftsage.data.trajectories import TrajectoryStore
 
     def bank(*overrides: str) -> OriginalSage:
-        cfg = compose_cfg("prompt=sage_original", "data=tiny", *overrides)
+        cfg = compose_run("prompt=sage_original", "data=tiny", *overrides)
         store = trajectory_store_dir(prepared_tiny, cfg.data, cfg.env)
         return Sage.from_config(LLM("openai/never-called"), cfg.prompt, store), store
 

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
-from omegaconf import OmegaConf
 
 from swiftsage.rules.condense import GroundEntry, PlanEntry, ground_history, plan_history
 from swiftsage.rules.history import HistoryEntry
@@ -27,8 +28,8 @@ LOOK = (
 
 
 @pytest.fixture(scope="module")
-def prompt(compose_cfg):
-    return compose_cfg("prompt=sage_original").prompt
+def prompt(compose_run):
+    return compose_run("prompt=sage_original").prompt
 
 
 @pytest.fixture(scope="module")
@@ -120,7 +121,7 @@ def test_early_entries_never_collapse_because_the_window_wraps(rules):
     history = entries(*[("wait", "You wait.")] * 4, *[("look at a", f"A{i}.") for i in range(9)])
     wrapped = plan_history(history, rules.plan, lite=False)
     assert [e.action for e in wrapped[:4]] == ["wait"] * 4
-    clamped = OmegaConf.merge(rules.plan, {"negative_window_wraps": False})
+    clamped = replace(rules.plan, negative_window_wraps=False)
     fixed = plan_history(history, clamped, lite=False)
     assert [e.action for e in fixed[:4]] == ["wait", "wait", "", "look at a"]
     assert fixed[2] == PlanEntry("repeat", count=2)  # the waits at 2 and 3 collapsed
@@ -131,7 +132,7 @@ def test_lite_history_drops_actions_dedupes_and_keeps_the_last_15(rules):
     lite = plan_history(history, rules.plan, lite=True)
     assert len(lite) == 15 and lite[-1].observation == "T19."  # "T0." again: already listed
     assert len(plan_history(history, rules.plan, lite=False)) == 21  # never in full
-    deduped = OmegaConf.merge(rules.plan, {"dedupe_full": True})
+    deduped = replace(rules.plan, dedupe_full=True)
     assert len(plan_history(history, deduped, lite=False)) == 20
 
 
@@ -254,7 +255,7 @@ def test_formalize_action_rules(table, action, formal):
 
 # C6.1-C6.2 the answer parser
 def parse(text, rules, table, **overrides):
-    return parse_released(text, table, OmegaConf.merge(rules.answer, overrides))
+    return parse_released(text, table, replace(rules.answer, **overrides))
 
 
 def test_only_the_first_five_lines_are_read(rules, table):

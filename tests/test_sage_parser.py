@@ -160,8 +160,8 @@ CASES = [
 
 
 @pytest.fixture(scope="module")
-def table(compose_cfg) -> ActionTable:
-    return ActionTable(compose_cfg().prompt.action_types)
+def table(compose_run) -> ActionTable:
+    return ActionTable(compose_run().prompt.action_types)
 
 
 def test_the_table_has_enough_realistic_shapes():

@@ -9,7 +9,6 @@ from pathlib import Path
 
 import pytest
 from hydra.errors import ConfigCompositionException
-from omegaconf import OmegaConf
 
 from sage_fixtures import DEMO_STORE, PLAN_TEXT, episode_state
 from swiftsage.data.trajectories import Trajectory
@@ -22,8 +21,8 @@ CONF = Path(__file__).resolve().parents[1] / "conf"
 
 
 @pytest.fixture(scope="module")
-def prompt(compose_cfg):
-    return compose_cfg().prompt
+def prompt(compose_run):
+    return compose_run().prompt
 
 
 @pytest.fixture(scope="module")
@@ -87,9 +86,7 @@ def test_memory_augmentation(prompt):
 
 
 def test_memory_windows_follow_the_config(prompt):
-    cfg = OmegaConf.merge(
-        prompt.memory, {"plan_history": 3, "ground_history": 2, "failed_actions": 1}
-    )
+    cfg = replace(prompt.memory, plan_history=3, ground_history=2, failed_actions=1)
     memory = build_memory(episode_state(), cfg)
     assert [h.index for h in memory.history] == [6, 7, 8]
     assert [h.index for h in memory.recent] == [7, 8]
@@ -135,7 +132,7 @@ def test_demos_skip_failures_cut_long_runs_and_drop_doors(prompt, table, tmp_pat
     short, long = sorted(_fixture_trajectories(), key=lambda t: len(t.steps))
     failed = replace(short, variation=99, steps=short.steps[:3], status="incomplete")
     _store_with(tmp_path, "train", [failed, long])
-    cfg = OmegaConf.merge(prompt.demos, {"max_actions": 4, "count": 2})
+    cfg = replace(prompt.demos, max_actions=4, count=2)
     (demo,) = DemoBank(tmp_path, table, cfg).for_task("2-1")
     assert demo.variation == long.variation and demo.truncated
     assert demo.actions == (
@@ -153,10 +150,10 @@ def test_a_missing_demo_store_says_how_to_make_it(prompt, table, tmp_path):
 
 
 def test_template_mistakes_are_config_errors(prompt):
-    broken = OmegaConf.merge(prompt, {"plan": "{% for x in %}"})
+    broken = replace(prompt, plan="{% for x in %}")
     with pytest.raises(ConfigError, match=r"prompt.plan \(sage_paper@v1\), line 1"):
         SagePrompts(broken)
-    unknown = OmegaConf.merge(prompt, {"plan": "{{ task }} {{ histroy }}"})
+    unknown = replace(prompt, plan="{{ task }} {{ histroy }}")
     memory = build_memory(episode_state(), prompt.memory)
     with pytest.raises(ConfigError, match="histroy"):
         SagePrompts(unknown).plan(memory)

@@ -2,7 +2,7 @@
 
 import pytest
 
-from swiftsage.config.schema import DownsampleConfig
+from shipped import shipped
 from swiftsage.data.build import trajectory_examples
 from swiftsage.data.formats import V4Formatter
 from swiftsage.data.selection import StepFilter, check_splits, select_variations
@@ -15,7 +15,7 @@ PAPER_SPLITS = {"train": None, "dev": 10}
 
 
 def test_default_caps_reproduce_table_2_exactly(session):
-    caps = DownsampleConfig().variation_caps
+    caps = shipped().data.downsample.variation_caps  # data=paper
     for task in TASKS:
         session.load(task, 0)
         splits = {s: session.split_variations(s) for s in ("train", "dev", "test")}

@@ -1,9 +1,10 @@
 """The ScienceWorld session against the real simulator."""
 
+from dataclasses import replace
+
 import pytest
 
 from swiftsage.env import ScienceWorldSession, SimulatorError, room_of, validate_simplifications
-from swiftsage.env.session import JvmOptions
 from swiftsage.errors import ConfigError
 from swiftsage.tasks import get_task
 
@@ -17,9 +18,9 @@ def test_gold_replay_of_a_short_task_reaches_100(session):
     assert [s.action for s in steps] == actions
 
 
-def test_a_gold_path_does_not_depend_on_what_the_jvm_loaded_before(session):
+def test_a_gold_path_does_not_depend_on_what_the_jvm_loaded_before(session, jvm):
     paint = get_task("6-2")  # its oracle searches the rooms for the art studio
-    with ScienceWorldSession() as fresh:
+    with ScienceWorldSession(jvm) as fresh:
         fresh.load(paint, 0, gold_path=True)
         expected = fresh.gold_actions()
     session.load(paint, 18, gold_path=True)  # a search plan made in another world
@@ -118,12 +119,12 @@ def test_simplification_labels_are_normalised():
     )
 
 
-def test_missing_java_is_a_clear_error(monkeypatch):
+def test_missing_java_is_a_clear_error(monkeypatch, jvm):
     monkeypatch.setenv("PATH", "/nonexistent")
     with pytest.raises(SimulatorError, match="Java was not found"):
-        ScienceWorldSession()
+        ScienceWorldSession(jvm)
 
 
-def test_bad_jvm_option_is_a_clear_error():
+def test_bad_jvm_option_is_a_clear_error(jvm):
     with pytest.raises(SimulatorError, match="failed to start"):
-        ScienceWorldSession(JvmOptions(java_opts=("-XX:NoSuchOption",)))
+        ScienceWorldSession(replace(jvm, java_opts=("-XX:NoSuchOption",)))

@@ -5,7 +5,7 @@ import torch
 from datasets import load_from_disk
 from transformers.integrations.sdpa_attention import sdpa_attention_forward
 
-from swiftsage.swift.artifact import prepared_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.swift.backbone import load_pretrained
 from swiftsage.swift.beam_search import beam_search, grouped_cross_attention
 
@@ -16,7 +16,7 @@ BEAMS, NEW_TOKENS = 5, 16
 def model_and_inputs(trained_tiny_swift):
     cfg, _, result = trained_tiny_swift
     model, tokenizer = load_pretrained(result.path)
-    dev = load_from_disk(str(prepared_dir(cfg) / "dataset"))["dev"]
+    dev = load_from_disk(str(RunConfig.of(cfg).dataset / "dataset"))["dev"]
     contexts = sorted(dev["input"], key=len)[::3][:8]  # short to long: padding in a batch
     return model.eval(), tokenizer, contexts
 

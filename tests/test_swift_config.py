@@ -7,14 +7,13 @@ import torch
 from hydra.errors import ConfigCompositionException
 from hydra.utils import instantiate
 from lightning import Trainer
-from omegaconf import OmegaConf
 
+from recipes.train import train_run
 from swiftsage.errors import ConfigError
 from swiftsage.llm.credentials import REDACTED, redact_secrets
-from swiftsage.swift.artifact import swift_dir
 from swiftsage.swift.backbone import ModelLoadError, Pretrained, ScratchT5
 from swiftsage.swift.loggers import RunLogger
-from swiftsage.swift.training import train_swift, world_size
+from swiftsage.swift.training import world_size
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -57,12 +56,11 @@ def test_every_trainer_option_composes_to_a_lightning_trainer(compose_cfg, optio
 
 
 @pytest.mark.parametrize("option", options("logger"))
-def test_every_logger_option_composes(compose_cfg, option, tmp_path):
+def test_every_logger_option_composes(compose_run, option, tmp_path):
     overrides = ["recipe=train", f"logger={option}"]
     if option == "wandb":
         overrides.append("logger.mode=disabled")
-    cfg = compose_cfg(*overrides)
-    run_logger = RunLogger.from_config(cfg.logger, tmp_path)
+    run_logger = RunLogger.from_config(compose_run(*overrides).logger, tmp_path)
     expected = {"csv": "CSVLogger", "wandb": "WandbLogger", "none": "NoneType"}[option]
     assert type(run_logger.logger).__name__ == expected
 
@@ -81,19 +79,19 @@ def test_the_defaults_are_the_papers(compose_cfg):
     assert cfg.recipe.resume is False
 
 
-def test_the_released_checkpoint_is_v4_k10_and_evaluate_only(compose_cfg, tmp_path):
-    cfg = compose_cfg("recipe=train", "model=swift_sw", f"paths.artifacts={tmp_path}")
-    assert cfg.model.backbone.name_or_path == "yuchenlin/swift_sw"
-    assert dict(cfg.model.trained_for) == {"format": "v4", "k": 10}
+def test_the_released_checkpoint_is_v4_k10_and_evaluate_only(compose_run, tmp_path):
+    run = compose_run("recipe=train", "model=swift_sw", f"paths.artifacts={tmp_path}")
+    assert run.model.backbone["name_or_path"] == "yuchenlin/swift_sw"
+    assert (run.model.trained_for.format, run.model.trained_for.k) == ("v4", 10)
     with pytest.raises(ConfigError, match="evaluation only"):
-        train_swift(cfg, tmp_path / "out")
+        train_run(run, tmp_path / "out")
 
 
-def test_a_gpu_trainer_without_a_gpu_says_to_use_the_cpu(compose_cfg, tmp_path, monkeypatch):
+def test_a_gpu_trainer_without_a_gpu_says_to_use_the_cpu(compose_run, tmp_path, monkeypatch):
     monkeypatch.setattr(torch.cuda, "is_available", lambda: False)
-    cfg = compose_cfg("recipe=train", "model=t5_tiny", "trainer=gpu", f"paths.artifacts={tmp_path}")
+    run = compose_run("recipe=train", "model=t5_tiny", "trainer=gpu", f"paths.artifacts={tmp_path}")
     with pytest.raises(ConfigError, match="trainer=cpu"):
-        train_swift(cfg, tmp_path / "out")
+        train_run(run, tmp_path / "out")
 
 
 @pytest.mark.parametrize(
@@ -127,14 +125,18 @@ def test_a_model_that_cannot_be_loaded_names_itself_and_the_offline_option(monke
         Pretrained("google/flan-t5-small").load(None)
 
 
-def test_the_artifact_name_ignores_per_device_batch_but_not_the_learning_rate(compose_cfg):
+def test_the_artifact_name_ignores_per_device_batch_but_not_the_learning_rate(compose_run):
     base = ("recipe=train", "data=tiny", "model=t5_tiny", "trainer=cpu")
-    same = swift_dir(compose_cfg(*base))
-    assert swift_dir(compose_cfg(*base, "model.train.batch_size=2", "trainer=gpu")) == same
-    assert swift_dir(compose_cfg(*base, "model.generation.num_beams=9")) == same
-    assert swift_dir(compose_cfg(*base, "model.optimizer.lr=0.01")) != same
-    assert swift_dir(compose_cfg(*base, "trainer.max_steps=7")) != same
-    assert swift_dir(compose_cfg(*base, "data.k=3")) != same
+
+    def swift_dir(*overrides):
+        return compose_run(*base, *overrides).swift
+
+    same = swift_dir()
+    assert swift_dir("model.train.batch_size=2", "trainer=gpu") == same
+    assert swift_dir("model.generation.num_beams=9") == same
+    assert swift_dir("model.optimizer.lr=0.01") != same
+    assert swift_dir("trainer.max_steps=7") != same
+    assert swift_dir("data.k=3") != same
 
 
 def test_secrets_are_removed_from_the_logged_config():
@@ -161,4 +163,4 @@ def test_secrets_are_removed_from_the_logged_config():
     ],
 )
 def test_world_size_counts_devices_like_lightning(trainer, expected):
-    assert world_size(OmegaConf.create(trainer)) == expected
+    assert world_size(trainer) == expected

@@ -1,11 +1,8 @@
 """Swift's live-episode context is byte-identical to the prepared dataset's input."""
 
-from pathlib import Path
-
 import pytest
 from datasets import load_from_disk
 
-from swiftsage.data.prepare import dataset_dir, trajectory_store_dir
 from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.env.records import StepRecord
 from swiftsage.swift.context import ContextBuilder
@@ -13,15 +10,15 @@ from swiftsage.tasks import get_task
 
 
 @pytest.fixture(scope="module")
-def tiny(compose_cfg, prepared_tiny):
-    cfg = compose_cfg("data=tiny", f"paths.artifacts={prepared_tiny}")
-    data = load_from_disk(str(dataset_dir(Path(prepared_tiny), cfg.data, cfg.env) / "dataset"))
+def tiny(compose_run, prepared_tiny):
+    cfg = compose_run("data=tiny", f"paths.artifacts={prepared_tiny}")
+    data = load_from_disk(str(cfg.dataset / "dataset"))
     rows = {
         (split, row["task_id"], row["variation"], row["step"]): row["input"]
         for split, examples in data.items()
         for row in examples
     }
-    store = TrajectoryStore(trajectory_store_dir(Path(prepared_tiny), cfg.data, cfg.env))
+    store = TrajectoryStore(cfg.trajectories)
     trajectories = [t for t in store if (t.split, t.task_id, t.variation, 1) in rows]
     return cfg, rows, trajectories
 

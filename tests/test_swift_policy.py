@@ -3,8 +3,9 @@
 import pytest
 from datasets import load_from_disk
 
+from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
-from swiftsage.swift.artifact import MissingArtifactError, prepared_dir
+from swiftsage.swift.artifact import MissingArtifactError
 from swiftsage.swift.backbone import ModelLoadError
 from swiftsage.swift.policy import SwiftPolicy, load_policy
 
@@ -12,8 +13,9 @@ from swiftsage.swift.policy import SwiftPolicy, load_policy
 @pytest.fixture(scope="module")
 def trained(trained_tiny_swift):
     cfg, _, result = trained_tiny_swift
-    dev = load_from_disk(str(prepared_dir(cfg) / "dataset"))["dev"]
-    return cfg, result.path, list(dev["input"])
+    run = RunConfig.of(cfg)
+    dev = load_from_disk(str(run.dataset / "dataset"))["dev"]
+    return run, result.path, list(dev["input"])
 
 
 def test_propose_returns_k_distinct_non_empty_candidates_per_context(trained):
@@ -40,7 +42,7 @@ def test_batching_keeps_each_context_its_own_answer(trained):
 
 def test_the_config_finds_the_trained_artifact(trained):
     cfg, _, contexts = trained
-    policy = load_policy(cfg)
+    policy = load_policy(cfg.model, cfg.data, cfg.swift)
     assert policy.num_beams == cfg.model.generation.num_beams
     assert policy.max_source_length == cfg.model.max_source_length == 128
     assert len(policy.propose(contexts[:1])[0]) == 5
@@ -54,18 +56,18 @@ def test_a_checkpoint_refuses_data_of_another_format_or_k(trained):
         SwiftPolicy.from_artifact(path, data_format="readable", k=10)
 
 
-def test_an_untrained_config_says_how_to_train_it(compose_cfg, tmp_path):
-    cfg = compose_cfg("data=tiny", "model=t5_tiny", f"paths.artifacts={tmp_path}")
+def test_an_untrained_config_says_how_to_train_it(compose_run, tmp_path):
+    cfg = compose_run("data=tiny", "model=t5_tiny", f"paths.artifacts={tmp_path}")
     with pytest.raises(
         MissingArtifactError, match=r"python run\.py recipe=train data=tiny model=t5_tiny"
     ):
-        load_policy(cfg)
+        load_policy(cfg.model, cfg.data, cfg.swift)
 
 
-def test_the_released_checkpoint_checks_the_data_then_fails_offline_clearly(compose_cfg, tmp_path):
-    cfg = compose_cfg("model=swift_sw", "data.k=5", f"paths.artifacts={tmp_path}")
+def test_the_released_checkpoint_checks_the_data_then_fails_offline_clearly(compose_run, tmp_path):
+    cfg = compose_run("model=swift_sw", "data.k=5", f"paths.artifacts={tmp_path}")
     with pytest.raises(ConfigError, match=r"data\.k=10"):
-        load_policy(cfg)
-    cfg = compose_cfg("model=swift_sw", f"paths.artifacts={tmp_path}")
+        load_policy(cfg.model, cfg.data, cfg.swift)
+    cfg = compose_run("model=swift_sw", f"paths.artifacts={tmp_path}")
     with pytest.raises(ModelLoadError, match=r"yuchenlin/swift_sw.*model=t5_tiny"):
-        load_policy(cfg)
+        load_policy(cfg.model, cfg.data, cfg.swift)

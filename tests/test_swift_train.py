@@ -9,10 +9,22 @@ from datasets import load_from_disk
 from lightning import Callback
 from omegaconf import open_dict
 
+from recipes.train import train_run
+from swiftsage.config.run import RunConfig
 from swiftsage.llm.credentials import REDACTED
-from swiftsage.swift.artifact import is_artifact, prepared_dir, read_meta, swift_dir
+from swiftsage.swift.artifact import is_artifact, read_meta
 from swiftsage.swift.checkpoint_io import AtomicCheckpointIO
-from swiftsage.swift.training import MissingDatasetError, OutOfMemory, train_swift
+from swiftsage.swift.training import MissingDatasetError, OutOfMemory
+
+
+def train_swift(cfg, output_dir, **options):
+    """Train (or reuse) the Swift that ``cfg`` describes, as the train recipe does."""
+    return train_run(RunConfig.of(cfg), output_dir, **options)
+
+
+def swift_dir(cfg) -> Path:
+    return RunConfig.of(cfg).swift
+
 
 FAST = (
     "recipe=train",
@@ -69,7 +81,7 @@ def test_a_short_run_lowers_the_dev_loss_and_exports_the_best_checkpoint(trained
 
 def test_truncation_is_counted_and_recorded(trained_tiny_swift):
     cfg, _, result = trained_tiny_swift
-    dataset = load_from_disk(str(prepared_dir(cfg) / "dataset"))
+    dataset = load_from_disk(str(RunConfig.of(cfg).dataset / "dataset"))
     for entry in result.meta.lengths:
         assert entry["examples"] == dataset[entry["split"]].num_rows
         assert entry["longest_source"] > cfg.model.max_source_length  # inputs run ~200-450

@@ -36,8 +36,8 @@ class Episode:
 
 
 @pytest.fixture
-def agent(compose_cfg, llm_server):
-    cfg = compose_cfg()
+def agent(compose_run, llm_server):
+    cfg = compose_run()
     llm = LLM(
         "openai/scripted",
         api_base=llm_server.base_url,
@@ -153,8 +153,8 @@ def test_nothing_parsable_twice_falls_back_to_swift(session, agent, llm_server):
     assert decision.action == "focus on agent" or decision.action == "look around"
 
 
-def test_the_switch_rules_come_from_config(compose_cfg):
-    cfg = compose_cfg("switch.stuck_window=3", "switch.max_buffer_failures=1")
+def test_the_switch_rules_come_from_config(compose_run):
+    cfg = compose_run("switch.stuck_window=3", "switch.max_buffer_failures=1")
     agent = SwiftSageAgent(ContextBuilder.create("v4", 10), SimpleNamespace(), cfg.switch)
     assert agent.switch.stuck_window == 3 and agent.switch.max_buffer_failures == 1
     assert agent.signals_exception("You can't do that.")

@@ -4,8 +4,9 @@ from dataclasses import fields
 
 import pytest
 from hydra.errors import ConfigCompositionException
+from omegaconf import OmegaConf
 
-from swiftsage.config.schema import OriginalSwitchConfig
+from swiftsage.agents.config import OriginalSwitchConfig
 from swiftsage.rules.valid import FilterRules
 from swiftsage.tasks import TASK_IDS
 
@@ -33,8 +34,11 @@ def test_the_original_preset_holds_the_released_values(compose_cfg):
         "7-2",
         "2-2",
     ]
-    # the preset spells out the schema's defaults
-    assert rules == compose_cfg("switch=original", "switch.original={}").switch.original
+    # the preset is the one source of these values: the schema holds none of them
+    empty = OmegaConf.structured(OriginalSwitchConfig)
+    assert all(OmegaConf.is_missing(empty, f.name) for f in fields(OriginalSwitchConfig)
+               if f.name != "valid_filter")  # fmt: skip
+    assert all(OmegaConf.is_missing(empty.valid_filter, f.name) for f in fields(FilterRules))
     assert compose_cfg().switch.original is None  # the paper's preset has none
 
 

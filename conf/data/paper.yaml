@@ -6,12 +6,15 @@ defaults:
   - _self_
 
 name: paper
-splits:
+# tasks: every task (the schema's default); e.g. data.tasks=[4-2,7-1]
+splits:         # split -> at most this many variations per task (null: all of them)
   train: null   # all train variations left after the variation caps
   dev: 10       # the first 10 dev variations of each task
-simplifications: ""
-k: 10
-format: v4
+simplifications: ""         # the gold paths are collected without simplifications
+collect_step_limit: 10000   # moves a gold replay may take
+max_attempts: 3             # replays of a variation whose JVM died
+k: 10                       # Swift's history window: the last K actions
+format: v4                  # v4: the released checkpoint's input format; readable
 downsample:
   seed: 1
   variation_caps: {"3-3": 100, "9-1": 50, "9-2": 50, "9-3": 50, "10-1": 50, "10-2": 50}

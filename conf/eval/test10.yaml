@@ -5,9 +5,13 @@ defaults:
   - _self_
 
 name: test10
-split: test
-variations_per_task: 10
+split: test                # train, dev or test
+variations_per_task: 10    # the first N variations of the split per task (null: all)
+# tasks: every task (the schema's default); e.g. eval.tasks=[4-2,7-1]
+episodes: {}               # an explicit protocol: task id -> variations (replaces tasks and
+                           # variations_per_task)
 step_limit: 300            # the paper's SwiftSage setting (its baselines used 100)
+step_limits: {}            # per task id, over step_limit
 limit_moves: true          # the simulator's moves count too, as in the released code
                            # (`wait` costs 11); false: only agent actions count
 simplifications: easy
@@ -16,7 +20,9 @@ batch_swift: null          # wait for all running episodes' steps: one Swift pas
                            # false: one pass for the steps that came back; null: wait on a
                            # GPU only (on a CPU, overlapping Swift with the simulators wins)
 swift_candidates: 5
-plot: true
+plot: true                 # trajectories.png beside results.md
+# the protocol card at the top of results.md: where the protocol comes from, and what
+# else a reader must know to compare (simplifications, how limits are counted)
 source: "SwiftSage (Lin et al., 2023), section 4.1 and the released evaluation code"
 notes: >-
   An episode ends when the task is done, at a fatal −100, or at the step limit. The gold

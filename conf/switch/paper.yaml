@@ -4,7 +4,8 @@ defaults:
   - _self_
 
 name: paper
-stuck_window: 5            # the last 5 rewards sum to 0
+policy: paper              # the paper's rules below (original: the released code's, switch=original)
+stuck_window: 5            # the last 5 rewards sum to 0: stuck
 max_buffer_failures: 2     # 2 consecutive invalid/exception actions end a Sage buffer
 critical_prefixes: ["focus on"]   # Swift may not take these before Sage has run
 exception_phrases:         # an observation containing any of these is an exception

@@ -12,14 +12,17 @@
 from __future__ import annotations
 
 import json
+import sys
 from dataclasses import replace
 from pathlib import Path
 
-from swiftsage.data.collect import GoldJob, replay_gold
-from swiftsage.env import ScienceWorldSession
-from swiftsage.tasks import get_task
-
 HERE = Path(__file__).parent
+sys.path.insert(0, str(HERE.parent))
+from shipped import shipped  # noqa: E402 (tests/shipped.py)
+from swiftsage.data.collect import GoldJob, replay_gold  # noqa: E402
+from swiftsage.env import ScienceWorldSession, jvm_options  # noqa: E402
+from swiftsage.tasks import get_task  # noqa: E402
+
 ACTIONS = [
     "teleport to kitchen",
     "look around",
@@ -34,7 +37,7 @@ ACTIONS = [
 
 def main() -> None:
     task = get_task("2-1")
-    with ScienceWorldSession() as session:
+    with ScienceWorldSession(jvm_options(shipped().env)) as session:
         session.load(task, 0)
         dev = session.split_variations("dev")[0]
         train = session.split_variations("train")[:2]

@@ -10,7 +10,6 @@ defaults:
 name: reflexion_original
 step_limit: 100
 resolve_ambiguity: false
-placeholder: look around
 max_thoughts: null
 think_turns_count: true      # [Q-32]
 max_turns: 200
@@ -18,5 +17,4 @@ grounding:
   nearest: shared_words
 loop_stop: {window: 5, distinct: 2}
 max_trials: 10               # --num_trials 10
-success_score: 100           # a trial scoring 100 ends the variation
 memory_size: 3               # memory[-3:], in the step prompt and in the reflection prompt

@@ -9,7 +9,6 @@ defaults:
 name: saycan_original
 step_limit: 100
 resolve_ambiguity: false
-placeholder: look around
 grounding:                   # findValidActionNew (eval_utils.py:166-255); the other keys
   nearest: sentence_similarity   # default to the released values (baselines/config.py)
 loop_stop: {window: 5, distinct: 2}

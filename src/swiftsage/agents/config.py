@@ -1,16 +1,16 @@
-"""Schemas of the ``agent/`` options, registered with Hydra's ConfigStore.
+"""Schemas of the ``agent/`` and ``switch/`` options, registered with Hydra's ConfigStore.
 
-Each option lists its schema first (``schema`` for agents without further keys, else
-``<agent>_schema``), so a misspelt key or a value of the wrong type fails when the config
-is composed. The values live in the YAML options; a schema holds none of them. ``build``
-is the agent's constructor, a ``_partial_`` ``_target_`` node; ``parts`` name the run-wide
-objects (:class:`Part`) it takes besides its ``build`` arguments.
+Each agent option lists its schema first (``schema`` for agents without further keys,
+else ``<agent>_schema``), so a misspelt key or a value of the wrong type fails when the
+config is composed. The values live in the YAML options; a schema holds none of them.
+``build`` is the agent's constructor, a ``_partial_`` ``_target_`` node; ``parts`` name
+the run-wide objects (:class:`Part`) it takes besides its ``build`` arguments.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from enum import StrEnum
 from typing import Any
 
@@ -24,7 +24,68 @@ from swiftsage.baselines.config import (
     SayCanRulesConfig,
     SwiftOnlyRulesConfig,
 )
-from swiftsage.config.schema import SwitchConfig
+from swiftsage.rules.valid import FilterRules
+
+
+class SwitchPolicy(StrEnum):
+    """Which SwiftSage runs: the paper's description or the released code's behaviour."""
+
+    paper = "paper"  # paper §3.4 and appendix B.3 (the fields of SwitchConfig)
+    original = "original"  # the released code (the fields of OriginalSwitchConfig)
+
+
+@dataclass
+class OriginalSwitchConfig:
+    """The released code's switch, focus and buffer rules (ORIGINAL_CODE.md A4, B, C8, D):
+    one field per rule, each explained in ``conf/switch/original.yaml``."""
+
+    valid_filter: FilterRules = field(default_factory=FilterRules)
+    focus_target_counts: dict[str, int] = MISSING
+    double_wait: bool = MISSING
+    clean_history_for_swift: bool = MISSING
+    rewritten_history: bool = MISSING
+    force_after_idle_iterations: int = MISSING
+    force_after_failures: int = MISSING
+    force_sage_after_swift_focus: bool = MISSING
+    max_consecutive_sage: int = MISSING
+    drop_repeated_wait_beam: bool = MISSING
+    calm_history: int = MISSING
+    calm_since_sage: int = MISSING
+    calm_reward_window: int = MISSING
+    calm_recent_actions: int = MISSING
+    fallback_since_sage: int = MISSING
+    fallback_beams: int = MISSING
+    invalid_swift_becomes_wait: bool = MISSING
+    focus_veto_attempts: int = MISSING
+    failure_exact: list[str] = MISSING
+    failure_substrings: list[str] = MISSING
+    pick_up_container_slice: bool = MISSING
+    buffer_tries_per_step: int = MISSING
+    focus_only_at_head: bool = MISSING
+    max_action_failures: int = MISSING
+    guessed_observation_as_action: bool = MISSING
+    blind_trials: bool = MISSING
+    reselect_candidates: int = MISSING
+    reselect_single: bool = MISSING
+    fallback_model: str | None = MISSING
+    fallback_package: str | None = MISSING
+
+
+@dataclass
+class SwitchConfig:
+    """When SwiftSage hands control from Swift to Sage (paper §3.4, appendix B.3).
+
+    The fields below ``original`` are the paper's rules (``policy: paper``); with ``policy:
+    original`` the agent follows ``original`` instead and ignores them.
+    """
+
+    name: str = MISSING
+    policy: SwitchPolicy = MISSING
+    original: OriginalSwitchConfig | None = None  # the rules when policy is original
+    stuck_window: int = MISSING
+    max_buffer_failures: int = MISSING
+    critical_prefixes: list[str] = MISSING
+    exception_phrases: list[str] = MISSING
 
 
 class Part(StrEnum):

@@ -61,7 +61,7 @@ class PromptedAgent(NoSwift):
         self.text = TemplateSet(prompt, keys, prompt_name(prompt))
         self.log = TurnLog(prompt.history.observation_chars, prompt.history.condense)
         self.recorded = RecordedActions(grounding, loop_stop, placeholder)
-        self.window = PromptWindow(prompt.get("length"))
+        self.window = PromptWindow(prompt.length)
         self.start = ""
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:

@@ -13,9 +13,11 @@ from __future__ import annotations
 
 from collections import deque
 from collections.abc import Sequence
+from dataclasses import asdict
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.agents.config import StopConfig, SwitchConfig
 from swiftsage.agents.swift_only import (
     ContextFn,
     SwiftHistory,
@@ -145,8 +147,8 @@ class SwiftSageAgent:
 def build_swiftsage(
     contexts: ContextFn,
     sage: Any,
-    switch: Any,
-    stop: Any = None,
+    switch: SwitchConfig,
+    stop: StopConfig | None = None,
     fallback_ranker: Any = None,
 ) -> Any:
     """The paper's SwiftSage, or with ``switch.policy=original`` the released code's
@@ -154,5 +156,6 @@ def build_swiftsage(
     if switch.policy == "original":
         from swiftsage.agents.released import ReleasedSwiftSage
 
-        return ReleasedSwiftSage(contexts, sage, switch, stop, fallback_ranker)
+        caps = asdict(stop) if stop is not None else None
+        return ReleasedSwiftSage(contexts, sage, switch, caps, fallback_ranker)
     return SwiftSageAgent(contexts, sage, switch)

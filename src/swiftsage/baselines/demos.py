@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
 from swiftsage.baselines.released import flatten
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.turns import Turn, act_turn
@@ -97,10 +98,12 @@ class TrajectoryDemos(TaskDemos[Demo]):
                     start=demo.start)  # fmt: skip
 
 
-def demos_from_config(store: Path, prompt: Any) -> TrajectoryDemos:
+def demos_from_config(
+    store: Path, prompt: SayCanPromptConfig | ReActPromptConfig
+) -> TrajectoryDemos:
     """Demonstrations for a baseline ``prompt/`` option; with thoughts when it has subgoals."""
     writer = None
-    if "subgoals" in prompt:
+    if hasattr(prompt, "subgoals"):  # ReAct's and Reflexion's
         templates = TemplateSet(
             prompt.subgoals, ("plan", "next"), prompt_name(prompt), "prompt.subgoals."
         )

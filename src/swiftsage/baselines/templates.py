@@ -11,7 +11,7 @@ from swiftsage.errors import ConfigError
 
 def require_prompt(cfg: Any, schema: type, agent: str, option: str) -> None:
     """Refuse a ``prompt/`` option written for another agent (a clear one-line error)."""
-    if OmegaConf.is_config(cfg) and OmegaConf.get_type(cfg) is schema:
+    if OmegaConf.get_type(cfg) is schema:  # a schema object, or a node typed by it
         return
     name = getattr(cfg, "name", type(cfg).__name__)
     raise ConfigError(

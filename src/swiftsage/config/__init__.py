@@ -1,5 +1,5 @@
-"""Config schemas and helpers."""
+"""The config layer: the schema registry; a run's config as typed objects and its paths."""
 
-from swiftsage.config.schema import DataConfig, DataFormat, EnvConfig, register_schemas
+from swiftsage.config.schema import register_schemas
 
-__all__ = ["DataConfig", "DataFormat", "EnvConfig", "register_schemas"]
+__all__ = ["register_schemas"]

@@ -19,10 +19,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Protocol
 
-from swiftsage.config.schema import DataFormat
 from swiftsage.errors import ConfigError
+
+
+class DataFormat(StrEnum):
+    """How a Swift example's input is written."""
+
+    v4 = "v4"  # the released Swift checkpoint's format, byte for byte
+    readable = "readable"  # one field per line, for people and for other models
 
 
 class ExecutedStep(Protocol):

@@ -6,20 +6,18 @@ import json
 import logging
 import shutil
 from dataclasses import dataclass
-from importlib.metadata import version
 from pathlib import Path
 
 from datasets import DatasetDict, load_from_disk
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from swiftsage.data.build import build_dataset, stats_csv, stats_markdown
 from swiftsage.data.collect import Collector, CollectReport
+from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import make_formatter
 from swiftsage.data.selection import StepFilter, check_splits
-from swiftsage.env import EnvPool, JvmOptions, validate_simplifications
-from swiftsage.env.session import DETERMINISTIC_RULES
+from swiftsage.env import EnvConfig, open_pool, validate_simplifications
 from swiftsage.errors import ConfigError
-from swiftsage.hashing import config_hash
 from swiftsage.tasks import resolve_tasks
 
 log = logging.getLogger(__name__)
@@ -35,27 +33,7 @@ class PreparedData:
     report: CollectReport | None
 
 
-def trajectory_store_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> Path:
-    """Gold replays depend only on the simulator and its settings: share them across datasets."""
-    key = {
-        "scienceworld": version("scienceworld"),
-        "determinism": DETERMINISTIC_RULES if env.deterministic else None,
-        "simplifications": data.simplifications,
-        "step_limit": data.collect_step_limit,
-    }
-    return artifacts / "trajectories" / config_hash(key)
-
-
-def dataset_dir(artifacts: Path, data: DictConfig, env: DictConfig) -> Path:
-    """``artifacts/data/<hash>``, the hash covering everything that shapes the examples."""
-    key = OmegaConf.to_container(data, resolve=True, enum_to_str=True)
-    key.pop("name")
-    key["tasks"] = [t.task_id for t in resolve_tasks(data.tasks)]
-    key["trajectories"] = trajectory_store_dir(artifacts, data, env).name
-    return artifacts / "data" / config_hash(key)
-
-
-def _validate(data: DictConfig) -> None:
+def _validate(data: DataConfig) -> None:
     tasks = resolve_tasks(data.tasks)
     if not tasks:
         raise ConfigError("data.tasks is empty: name at least one task id")
@@ -66,16 +44,17 @@ def _validate(data: DictConfig) -> None:
 
 
 def prepare_data(
-    data: DictConfig,
-    env: DictConfig,
-    artifacts: Path,
+    data: DataConfig,
+    env: EnvConfig,
+    out: Path,
+    trajectories: Path,
     *,
     force: bool = False,
     progress: bool = True,
 ) -> PreparedData:
-    """Build (or reuse) the dataset described by ``data``; resumable at every stage."""
+    """Build (or reuse) the dataset ``data`` describes in ``out``, from the gold replays
+    collected into (or found in) ``trajectories``; resumable at every stage."""
     _validate(data)
-    out = dataset_dir(artifacts, data, env)
     if (out / "dataset").exists() and not force:
         log.info("reusing the prepared dataset at %s", out)
         return PreparedData(
@@ -83,17 +62,7 @@ def prepare_data(
         )
 
     tasks = resolve_tasks(data.tasks)
-    options = JvmOptions(tuple(env.java_opts), env.quiet, env.deterministic)
-    collector = Collector(
-        trajectory_store_dir(artifacts, data, env),
-        lambda: EnvPool(
-            env.num_workers,
-            options,
-            max_attempts=env.max_attempts,
-            start_timeout_s=env.start_timeout_s,
-        ),
-        progress=progress,
-    )
+    collector = Collector(trajectories, lambda: open_pool(env, worlds_per_jvm=1), progress=progress)
     try:
         down = data.downsample
         selection = collector.plan(tasks, data.splits, down.variation_caps, down.seed)
@@ -128,7 +97,7 @@ def prepare_data(
 
 
 def _save(
-    out: Path, dataset: DatasetDict, data: DictConfig, selection: dict, table: str, csv: str
+    out: Path, dataset: DatasetDict, data: DataConfig, selection: dict, table: str, csv: str
 ) -> None:
     """Write everything to a temporary folder, then move it into place in one rename."""
     tmp = out.with_name(out.name + ".tmp")
@@ -138,6 +107,6 @@ def _save(
     (tmp / "stats.md").write_text(table)
     (tmp / "stats.csv").write_text(csv)
     (tmp / "selection.json").write_text(json.dumps(selection, indent=1))
-    (tmp / "config.yaml").write_text(OmegaConf.to_yaml(data, resolve=True))
+    (tmp / "config.yaml").write_text(OmegaConf.to_yaml(OmegaConf.structured(data)))
     shutil.rmtree(out, ignore_errors=True)
     tmp.rename(out)

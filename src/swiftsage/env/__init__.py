@@ -1,18 +1,21 @@
 """The ScienceWorld layer: one simulator session per JVM, and a pool of them."""
 
-from swiftsage.env.pool import EnvPool, JobResult
+from swiftsage.env.config import EnvConfig
+from swiftsage.env.pool import EnvPool, JobResult, open_pool
 from swiftsage.env.records import StepRecord
 from swiftsage.env.session import (
     JvmOptions,
     ScienceWorldSession,
     SimulatorDied,
     SimulatorError,
+    jvm_options,
     room_of,
     validate_simplifications,
 )
 from swiftsage.env.validity import ParserTable, Trigger, simulator_text
 
 __all__ = [
+    "EnvConfig",
     "EnvPool",
     "JobResult",
     "JvmOptions",
@@ -22,6 +25,8 @@ __all__ = [
     "SimulatorError",
     "StepRecord",
     "Trigger",
+    "jvm_options",
+    "open_pool",
     "room_of",
     "simulator_text",
     "validate_simplifications",

@@ -23,7 +23,14 @@ from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any, Generic, TypeVar
 
-from swiftsage.env.session import JvmOptions, ScienceWorldSession, SimulatorDied, SimulatorError
+from swiftsage.env.config import EnvConfig
+from swiftsage.env.session import (
+    JvmOptions,
+    ScienceWorldSession,
+    SimulatorDied,
+    SimulatorError,
+    jvm_options,
+)
 
 log = logging.getLogger(__name__)
 
@@ -149,10 +156,10 @@ class EnvPool:
     def __init__(
         self,
         num_workers: int,
-        options: JvmOptions | None = None,
+        options: JvmOptions,
         *,
-        max_attempts: int = 3,
-        start_timeout_s: float = 120.0,
+        max_attempts: int,
+        start_timeout_s: float,
         worlds_per_jvm: int = 1,
     ) -> None:
         if num_workers < 1 or worlds_per_jvm < 1:
@@ -161,7 +168,7 @@ class EnvPool:
                 f"{worlds_per_jvm}"
             )
         self.worlds_per_jvm = worlds_per_jvm
-        self.options = options or JvmOptions()
+        self.options = options
         self.max_attempts = max_attempts
         self.start_timeout_s = start_timeout_s
         self._ctx = mp.get_context("spawn")
@@ -312,3 +319,16 @@ class EnvPool:
                 )
             worker.send_next()
         return finished
+
+
+def open_pool(
+    env: EnvConfig, *, workers: int | None = None, worlds_per_jvm: int | None = None
+) -> EnvPool:
+    """The pool ``env/`` describes (``workers``, ``worlds_per_jvm``: other counts)."""
+    return EnvPool(
+        env.num_workers if workers is None else workers,
+        jvm_options(env),
+        max_attempts=env.max_attempts,
+        start_timeout_s=env.start_timeout_s,
+        worlds_per_jvm=env.worlds_per_jvm if worlds_per_jvm is None else worlds_per_jvm,
+    )

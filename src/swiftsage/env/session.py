@@ -25,6 +25,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
+from swiftsage.env.config import EnvConfig
 from swiftsage.env.records import StepRecord
 from swiftsage.env.validity import ParserTable, Trigger
 from swiftsage.errors import ConfigError, SwiftsageError
@@ -68,31 +69,30 @@ DETERMINISTIC_RULES = "constant identity hashes, reseeded random, fresh search p
 _PIECE_CHARS = 8000
 _JOIN = "\x1f"
 
-# A 1 GB heap (uncapped, it grows to 2-4.6 GB per JVM); one GC thread and C2-only JIT,
-# so that a JVM's background work does not take the core another worker needs.
-JAVA_OPTS = (
-    "-Xmx1g", "-XX:+UseParallelGC", "-XX:ParallelGCThreads=1", "-XX:-TieredCompilation",
-    "-XX:CICompilerCount=2",
-)  # fmt: skip
-
 
 @dataclass(frozen=True)
 class JvmOptions:
     """How to launch the simulator's JVM.
 
-    With ``deterministic`` (the default) every load of a (task, variation) gives the same
-    world and the same gold path, whatever ran in that JVM before; stock ScienceWorld
-    1.2.3 draws them from JVM-global state, so they change from one load to the next.
+    With ``deterministic`` every load of a (task, variation) gives the same world and the
+    same gold path, whatever ran in that JVM before; stock ScienceWorld 1.2.3 draws them
+    from JVM-global state, so they change from one load to the next. :func:`jvm_options`
+    reads them from ``env/``.
     """
 
-    java_opts: tuple[str, ...] = JAVA_OPTS
-    quiet: bool = True
-    deterministic: bool = True
+    java_opts: tuple[str, ...]
+    quiet: bool  # drop the simulator's debug printing
+    deterministic: bool
     jar_path: str | None = None
 
     def launch_opts(self) -> list[str]:
         extra = DETERMINISTIC_JAVA_OPTS if self.deterministic else ()
         return [*self.java_opts, *extra]
+
+
+def jvm_options(env: EnvConfig) -> JvmOptions:
+    """How ``env/`` launches a simulator's JVM."""
+    return JvmOptions(tuple(env.java_opts), env.quiet, env.deterministic)
 
 
 def episode_seed(task: TaskSpec, variation: int) -> int:
@@ -178,7 +178,13 @@ class ScienceWorldSession:
     def __init__(
         self, options: JvmOptions | None = None, *, host: ScienceWorldSession | None = None
     ) -> None:
-        self.options = host.options if host is not None else options or JvmOptions()
+        self.options: JvmOptions
+        if host is not None:
+            self.options = host.options
+        elif options is not None:
+            self.options = options
+        else:
+            raise ValueError("a session needs the JvmOptions of its own JVM, or a host's JVM")
         self._gateway = None
         self._server = None
         self._shared: _SharedJvm | None = None

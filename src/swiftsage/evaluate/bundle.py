@@ -21,10 +21,13 @@ from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
+from swiftsage.agents.config import AgentConfig, Part
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.provenance import current_versions, read_provenance
 from swiftsage.evaluate.records import EpisodeRecord, finished_by_key, run_records
 from swiftsage.llm.cache import ResponseCache
+from swiftsage.llm.config import LLMConfig
+from swiftsage.swift.config import ModelConfig
 
 BUNDLE_FORMAT = 1
 MANIFEST = "manifest.json"
@@ -52,15 +55,11 @@ def recorded_calls(record: EpisodeRecord) -> Iterator[tuple[int, int, dict[str, 
             yield step_no, call_no, call
 
 
-def swift_checkpoint(cfg: DictConfig) -> dict[str, Any] | None:
-    """The Swift checkpoint's id and SHA-256 over its files, or the released model's name."""
-    if not cfg.agent.uses_swift:
-        return None
-    if not cfg.model.trainable:
-        return {"id": str(cfg.model.backbone.get("name_or_path", cfg.model.name)), "sha256": None}
-    from swiftsage.swift.artifact import swift_dir
-
-    folder = swift_dir(cfg)
+def swift_checkpoint(model: ModelConfig, folder: Path) -> dict[str, Any]:
+    """The Swift checkpoint's id and SHA-256 over its files (``folder``: where the one
+    trained here is), or the released model's name."""
+    if not model.trainable:
+        return {"id": str(model.backbone.get("name_or_path", model.name)), "sha256": None}
     if not folder.is_dir():
         return {"id": folder.name, "sha256": None}
     digest = hashlib.sha256()
@@ -85,15 +84,12 @@ class Manifest:
     demo_tasks: list[str]
 
 
-def _demo_shards(cfg: DictConfig, tasks: Iterable[str]) -> dict[str, Path]:
+def _demo_shards(agent: AgentConfig, store: Path, tasks: Iterable[str]) -> dict[str, Path]:
     """The train-split trajectory shards the run's prompts may draw demonstrations from."""
-    parts = cfg.agent.get("parts", ["sage"] if cfg.agent.uses_llm else [])
-    if not ({"sage", "demos"} & set(parts)):
+    if not ({Part.sage, Part.demos} & set(agent.parts)):
         return {}
     from swiftsage.data.demos import DEMO_SPLIT
-    from swiftsage.data.prepare import trajectory_store_dir
 
-    store = trajectory_store_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env)
     shards = {t: store / DEMO_SPLIT / f"{t}.jsonl" for t in tasks}
     return {t: path for t, path in shards.items() if path.is_file()}
 
@@ -105,16 +101,34 @@ def _add(tar: tarfile.TarFile, name: str, data: bytes) -> None:
     tar.addfile(info, io.BytesIO(data))
 
 
-def write_bundle(folder: Path, out: Path) -> Manifest:
-    """Bundle the run in ``folder`` into ``out`` (a ``.tar.gz``)."""
-    folder = Path(folder)
-    if not (folder / CONFIG).is_file():
+def saved_config(folder: Path) -> DictConfig:
+    """The config an evaluation run saved in its folder (resolved, secrets removed)."""
+    if not (Path(folder) / CONFIG).is_file():
         raise BundleError(f"{folder} is not an evaluation run folder (no {CONFIG})")
-    cfg = OmegaConf.load(folder / CONFIG)
+    return OmegaConf.load(Path(folder) / CONFIG)  # type: ignore[return-value]
+
+
+@dataclass(frozen=True)
+class BundledRun:
+    """What a run's saved config says a bundle of it must hold: who played (``agent``),
+    its LLM (``llm``: the cache its responses are in), its Swift (``model``, trained into
+    ``swift``) and the oracle store its demonstrations came from (``trajectories``)."""
+
+    agent: AgentConfig
+    llm: LLMConfig
+    model: ModelConfig
+    swift: Path
+    trajectories: Path
+
+
+def write_bundle(folder: Path, out: Path, run: BundledRun) -> Manifest:
+    """Bundle the run in ``folder`` (its saved config read as ``run``) into ``out``."""
+    folder = Path(folder)
     records = list(finished_by_key(run_records(folder)).values())
     if not records:
         raise BundleError(f"{folder} has no finished episodes to bundle")
-    cache = ResponseCache(Path(cfg.llm.cache_dir)) if cfg.agent.uses_llm and cfg.llm.cache else None
+    uses_cache = run.agent.uses_llm and run.llm.cache
+    cache = ResponseCache(Path(run.llm.cache_dir)) if uses_cache else None
     responses: dict[str, dict[str, Any]] = {}
     missing = uncached = 0
     for record in records:
@@ -128,16 +142,16 @@ def write_bundle(folder: Path, out: Path) -> Manifest:
                 responses[key] = {"key": key, "model": call["model"], **asdict(hit)}
             elif key not in responses:
                 missing += 1
-    shards = _demo_shards(cfg, sorted({r.task_id for r in records}))
+    shards = _demo_shards(run.agent, run.trajectories, sorted({r.task_id for r in records}))
     manifest = Manifest(
         format=BUNDLE_FORMAT,
-        agent=str(cfg.agent.name),
+        agent=run.agent.name,
         episodes=len(records),
         responses=len(responses),
         missing_responses=missing,
         uncached_calls=uncached,
         versions=read_provenance(folder) or current_versions(),
-        swift=swift_checkpoint(cfg),
+        swift=swift_checkpoint(run.model, run.swift) if run.agent.uses_swift else None,
         demo_tasks=sorted(shards),
     )
     out = Path(out)

@@ -46,16 +46,17 @@ class Proposer(Protocol):
 
 @dataclass(frozen=True)
 class EvalSettings:
-    """How episodes are run (the paper: ``easy``, 300 steps for every agent)."""
+    """How episodes are run: ``eval/`` with the agent's own limits applied
+    (``swiftsage.evaluate.session.eval_settings``)."""
 
-    simplifications: str = "easy"
-    step_limit: int = 300
-    resolve_ambiguity: bool = True
-    go_to_as_teleport: bool = True
-    batch_swift: bool = True
-    swift_candidates: int = 5
-    step_limits: Mapping[str, int] = field(default_factory=dict)  # per task, over step_limit
-    limit_moves: bool = True  # the simulator's move counter is held to the limit too
+    simplifications: str
+    step_limit: int
+    resolve_ambiguity: bool
+    go_to_as_teleport: bool
+    batch_swift: bool
+    swift_candidates: int
+    step_limits: Mapping[str, int]  # per task, over step_limit
+    limit_moves: bool  # the simulator's move counter is held to the limit too
 
     def limit_for(self, task_id: str) -> int:
         """The step limit of ``task_id``'s episodes: its own, else the protocol's."""

@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import logging
 import os
-from collections.abc import Callable
-from dataclasses import dataclass
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
+from omegaconf import OmegaConf
 
 from swiftsage.agents.base import Agent
+from swiftsage.agents.config import AgentConfig
 from swiftsage.data.collect import describe_task
-from swiftsage.env import EnvPool, JvmOptions
+from swiftsage.env import EnvConfig, EnvPool, open_pool
 from swiftsage.errors import ConfigError
+from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
 from swiftsage.evaluate.explorer import oracle_runs, write_explorer
 from swiftsage.evaluate.metrics import BootstrapSettings
 from swiftsage.evaluate.plots import plot_trajectories
@@ -37,8 +39,6 @@ from swiftsage.evaluate.results import (
 from swiftsage.evaluate.runner import EvalSettings, Evaluator, Proposer, RunSummary
 from swiftsage.evaluate.shards import Shard, shard_lock
 from swiftsage.evaluate.tracking import WandbTracker
-from swiftsage.hashing import config_hash
-from swiftsage.llm.credentials import redact_secrets
 from swiftsage.tasks import TASK_IDS, resolve_tasks
 
 log = logging.getLogger(__name__)
@@ -55,68 +55,85 @@ class EvalRun:
     plot: Path | None
 
 
-def agent_setting(cfg: DictConfig, key: str, default: Any) -> Any:
-    """``agent.<key>`` where the agent sets it (e.g. a baseline's released 100-step limit),
-    else ``default`` (``eval.step_limit``, ``env.resolve_ambiguity``)."""
-    value = cfg.agent.get(key)
-    return default if value is None else value
+@dataclass(frozen=True)
+class EvalJob:
+    """One evaluation run, as the recipe resolved it: who plays which protocol, where its
+    records go (``folder``, named by the run's identity) and how it is tracked."""
+
+    agent: AgentConfig
+    protocol: EvalConfig
+    env: EnvConfig
+    explorer: ExplorerConfig
+    folder: Path  # <outputs>/runs/<agent>/<hash>
+    runs: Path  # <outputs>/runs: the oracle's runs to compare with
+    config: dict[str, Any]  # the run's whole config, resolved, secrets removed
+    logger: Mapping[str, Any]  # logger/: a W&B logger tracks the run
+    progress: bool
+
+    @property
+    def digest(self) -> str:
+        return self.folder.name
 
 
-def step_limit_of(cfg: DictConfig) -> int:
-    """The step limit the run's episodes get: ``agent.step_limit`` if set, else ``eval``'s."""
-    limit = agent_setting(cfg, "step_limit", cfg.eval.step_limit)
+def step_limit_of(protocol: EvalConfig, agent: AgentConfig) -> int:
+    """The step limit the run's episodes get: the agent's own if set, else ``eval``'s."""
+    limit = protocol.step_limit if agent.step_limit is None else agent.step_limit
     if not isinstance(limit, int) or limit < 1:
         raise ConfigError(f"agent.step_limit must be an integer ≥ 1 or null, got {limit!r}")
     return limit
 
 
-def settings_from(cfg: DictConfig, policy: Proposer | None = None) -> EvalSettings:
-    """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident Swift."""
-    e = cfg.eval
-    batch = e.batch_swift
+def eval_settings(
+    protocol: EvalConfig, env: EnvConfig, agent: AgentConfig, policy: Proposer | None = None
+) -> EvalSettings:
+    """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident Swift;
+    the agent's own step limit and ambiguity answers (baselines) win over eval's and env's."""
+    batch = protocol.batch_swift
     if batch is None:
         batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
-    ambiguity = agent_setting(cfg, "resolve_ambiguity", cfg.env.resolve_ambiguity)
-    return EvalSettings(e.simplifications, step_limit_of(cfg), ambiguity,
-                        e.go_to_as_teleport, batch, e.swift_candidates,
-                        step_limits(cfg.eval), e.limit_moves)  # fmt: skip
+    ambiguity = agent.resolve_ambiguity
+    if ambiguity is None:
+        ambiguity = env.resolve_ambiguity
+    return EvalSettings(protocol.simplifications, step_limit_of(protocol, agent), ambiguity,
+                        protocol.go_to_as_teleport, batch, protocol.swift_candidates,
+                        step_limits(protocol.step_limits), protocol.limit_moves)  # fmt: skip
 
 
-def step_limits(eval_cfg: DictConfig) -> dict[str, int]:
+def step_limits(limits: Mapping[str, int] | None) -> dict[str, int]:
     """``eval.step_limits`` by task id (an unknown id lists the valid ones)."""
-    limits = {str(k): int(v) for k, v in (eval_cfg.get("step_limits") or {}).items()}
-    resolve_tasks(list(limits))
-    return limits
+    by_task = {str(k): int(v) for k, v in (limits or {}).items()}
+    resolve_tasks(list(by_task))
+    return by_task
 
 
-def select_episodes(pool: EnvPool, cfg: DictConfig) -> list[tuple[str, int]]:
+def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]]:
     """``eval.episodes`` when the protocol lists them, else the first
     ``variations_per_task`` variations of ``eval.split`` for each task."""
-    if cfg.eval.split not in ("train", "dev", "test"):
-        raise ConfigError(f"unknown eval.split {cfg.eval.split!r}; choose from train, dev, test")
-    listed = cfg.eval.episodes
-    tasks = resolve_tasks(list(listed) if listed else cfg.eval.tasks)
+    split = protocol.split
+    if split not in ("train", "dev", "test"):
+        raise ConfigError(f"unknown eval.split {split!r}; choose from train, dev, test")
+    listed = protocol.episodes
+    tasks = resolve_tasks(list(listed) if listed else protocol.tasks)
     jobs = [(t.task_id, t.task_id) for t in tasks]
     splits = {r.key: r.value for r in pool.map_unordered(describe_task, jobs) if r.ok}
     if not listed:
-        limit = cfg.eval.variations_per_task
-        return [(t.task_id, v) for t in tasks for v in splits[t.task_id][cfg.eval.split][:limit]]
+        limit = protocol.variations_per_task
+        return [(t.task_id, v) for t in tasks for v in splits[t.task_id][split][:limit]]
     chosen = [(t.task_id, int(v)) for t in sorted(tasks, key=lambda t: TASK_IDS.index(t.task_id))
               for v in listed[t.task_id]]  # fmt: skip
-    outside = [e for e in chosen if e[1] not in splits[e[0]][cfg.eval.split]]
+    outside = [e for e in chosen if e[1] not in splits[e[0]][split]]
     if outside:
         raise ConfigError(
-            f"eval={cfg.eval.name}: {len(outside)} listed episode(s) are not in the "
-            f"{cfg.eval.split} split, e.g. {outside[:5]}"
+            f"eval={protocol.name}: {len(outside)} listed episode(s) are not in the "
+            f"{split} split, e.g. {outside[:5]}"
         )
     return chosen
 
 
-def protocol_card(cfg: DictConfig, episodes: list[tuple[str, int]]) -> str:
+def protocol_card(e: EvalConfig, episodes: list[tuple[str, int]]) -> str:
     """One paragraph: where the protocol comes from, what it plays, how it scores."""
-    e = cfg.eval
     tasks = sorted({t for t, _ in episodes}, key=TASK_IDS.index)
-    limits = step_limits(e)
+    limits = step_limits(e.step_limits)
     if limits:
         low, high = min(limits.values()), max(limits.values())
         others = "" if set(tasks) <= set(limits) else f" (others {e.step_limit})"
@@ -138,70 +155,62 @@ def protocol_card(cfg: DictConfig, episodes: list[tuple[str, int]]) -> str:
     )
 
 
-def run_folder(cfg: DictConfig, key: dict) -> tuple[Path, str]:
-    """``<outputs>/runs/<agent>/<hash>``: the same command always lands in the same folder."""
-    digest = config_hash(key)
-    return Path(cfg.paths.outputs) / "runs" / cfg.agent.name / digest, digest
-
-
 def evaluate_agent(
-    cfg: DictConfig,
-    make_agent: Callable[[], Agent],
-    *,
-    identity: dict,
-    policy: Proposer | None = None,
+    job: EvalJob, make_agent: Callable[[], Agent], *, policy: Proposer | None = None
 ) -> EvalRun:
     """Play every selected episode of this ``eval.shard`` not yet in the run folder's
     records (any shard's); then results and plots over every shard's records."""
-    shard = Shard.parse(cfg.eval.shard)
-    if cfg.env.worlds_per_jvm < 1:
-        raise ConfigError(f"env.worlds_per_jvm must be ≥ 1, got {cfg.env.worlds_per_jvm}")
-    folder, digest = run_folder(cfg, identity)
+    protocol, agent, folder, digest = job.protocol, job.agent, job.folder, job.digest
+    shard = Shard.parse(protocol.shard)
+    if job.env.worlds_per_jvm < 1:
+        raise ConfigError(f"env.worlds_per_jvm must be ≥ 1, got {job.env.worlds_per_jvm}")
+    settings = eval_settings(protocol, job.env, agent, policy)
     folder.mkdir(parents=True, exist_ok=True)
     versions = record_provenance(folder, has_records=bool(run_records(folder)))
     records_path = folder / shard.log_name
-    config = redact_secrets(cfg)
     with shard_lock(records_path, shard):
-        (folder / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.create(config)))
-        name = f"{cfg.agent.name}-{digest}{shard.tag}"
-        tracker = WandbTracker.from_config(cfg, name=name, config=config, save_dir=folder)
-        summary, episodes = _play(cfg, make_agent, policy, digest, records_path, shard, tracker)
-    wanted = {(*e, cfg.agent.name, digest) for e in episodes}
+        (folder / CONFIG_FILE).write_text(OmegaConf.to_yaml(OmegaConf.create(job.config)))
+        name = f"{agent.name}-{digest}{shard.tag}"
+        tracker = WandbTracker.from_config(job.logger, name=name, config=job.config,
+                                           save_dir=folder)  # fmt: skip
+        summary, episodes = _play(job, settings, make_agent, policy, records_path, shard,
+                                  tracker)  # fmt: skip
+    wanted = {(*e, agent.name, digest) for e in episodes}
     outcomes = [r for r in RunRecords(folder).outcomes() if r.key in wanted]
     records = [r for r in outcomes if r.status == "finished"]
     results = summarize(
         outcomes,
-        cfg.agent.name,
-        cfg.agent.paper_row,
-        scoring=scoring_from(cfg.eval),
-        bootstrap=bootstrap_from(cfg.eval),
+        agent.name,
+        agent.paper_row,
+        scoring=scoring_from(protocol),
+        bootstrap=bootstrap_from(protocol),
     )
-    oracle = records if cfg.agent.name == "oracle" else _oracle_records(cfg, wanted)
+    oracle = records if agent.name == "oracle" else _oracle_records(job.runs, settings, wanted)
     notes = [oracle_note(episodes, oracle), provenance_line(versions)]
-    limit = "per-task step limits" if cfg.eval.step_limits else step_limit_of(cfg)
-    table = results_markdown(results, step_limit=limit, paper_row=cfg.agent.paper_row,
-                             card=protocol_card(cfg, episodes), notes=notes)  # fmt: skip
+    limit = "per-task step limits" if protocol.step_limits else step_limit_of(protocol, agent)
+    table = results_markdown(results, step_limit=limit, paper_row=agent.paper_row,
+                             card=protocol_card(protocol, episodes), notes=notes)  # fmt: skip
     _write(folder / "results.md", table)
     _write(folder / "results.csv", results_csv(results))
     plot = None
-    if cfg.eval.plot and records:
-        runs = {cfg.agent.name: records}
-        if oracle and cfg.agent.name != "oracle":
+    if protocol.plot and records:
+        runs = {agent.name: records}
+        if oracle and agent.name != "oracle":
             runs["oracle"] = oracle
         plot = plot_trajectories(runs, folder / "trajectories.png")
     if tracker is not None:
         tracker.finish(results, records, plot, records_path)
-    if cfg.explorer.enabled:
-        write_explorer(folder, cfg.explorer, oracle_runs(Path(cfg.paths.outputs) / "runs"))
+    if job.explorer.enabled:
+        write_explorer(folder, job.explorer, oracle_runs(job.runs))
     return EvalRun(folder, summary, results, table, plot)
 
 
-def scoring_from(eval_cfg: DictConfig) -> Scoring:
-    return Scoring(str(eval_cfg.scoring.episode), str(eval_cfg.scoring.overall))
+def scoring_from(protocol: EvalConfig) -> Scoring:
+    return Scoring(str(protocol.scoring.episode), str(protocol.scoring.overall))
 
 
-def bootstrap_from(eval_cfg: DictConfig) -> BootstrapSettings:
-    m = eval_cfg.metrics
+def bootstrap_from(protocol: EvalConfig) -> BootstrapSettings:
+    m = protocol.metrics
     return BootstrapSettings(int(m.samples), float(m.confidence), int(m.seed))
 
 
@@ -224,25 +233,22 @@ def oracle_note(episodes: list[tuple[str, int]], oracle: list[EpisodeRecord]) ->
 
 
 def _play(
-    cfg: DictConfig,
+    job: EvalJob,
+    settings: EvalSettings,
     make_agent: Callable[[], Agent],
     policy: Proposer | None,
-    digest: str,
     records_path: Path,
     shard: Shard,
     tracker: WandbTracker | None,
 ) -> tuple[RunSummary, list[tuple[str, int]]]:
     """Play the shard's unfinished episodes; return the summary and the whole selection."""
     episode_log = EpisodeLog(records_path)
-    options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
-    with EnvPool(cfg.env.num_workers, options, max_attempts=cfg.env.max_attempts,
-                 start_timeout_s=cfg.env.start_timeout_s,
-                 worlds_per_jvm=cfg.env.worlds_per_jvm) as pool:  # fmt: skip
-        episodes = select_episodes(pool, cfg)
+    with open_pool(job.env) as pool:
+        episodes = select_episodes(pool, job.protocol)
         evaluator = Evaluator(
-            pool, make_agent, agent_name=cfg.agent.name, config_hash=digest,
-            episode_log=episode_log, settings=settings_from(cfg, policy), policy=policy,
-            on_episode=tracker.on_episode if tracker else None, progress=cfg.progress,
+            pool, make_agent, agent_name=job.agent.name, config_hash=job.digest,
+            episode_log=episode_log, settings=settings, policy=policy,
+            on_episode=tracker.on_episode if tracker else None, progress=job.progress,
             done=RunRecords(records_path.parent).finished(),
         )  # fmt: skip
         summary = evaluator.run(shard.select(episodes))
@@ -256,16 +262,17 @@ def _write(path: Path, text: str) -> None:
     partial.replace(path)
 
 
-def _oracle_records(cfg: DictConfig, wanted: set) -> list[EpisodeRecord]:
-    """Oracle episodes of the same variations, simplifications and step limits."""
+def _oracle_records(runs: Path, settings: EvalSettings, wanted: set) -> list[EpisodeRecord]:
+    """Oracle episodes of the same variations, simplifications and step limits (an oracle
+    run's own ``config.yaml`` says which; runs older than a key played at its neutral value)."""
     episodes = {key[:2] for key in wanted}
-    settings = settings_from(cfg)
     found = []
-    for path in sorted((Path(cfg.paths.outputs) / "runs" / "oracle").glob(f"*/{CONFIG_FILE}")):
+    for path in sorted((runs / "oracle").glob(f"*/{CONFIG_FILE}")):
         other = OmegaConf.load(path).eval
-        theirs = EvalSettings(other.simplifications, other.step_limit,
-                              step_limits=step_limits(other),
-                              limit_moves=other.get("limit_moves", True))  # fmt: skip
+        theirs = replace(settings, simplifications=other.simplifications,
+                         step_limit=other.step_limit,
+                         step_limits=step_limits(other.get("step_limits")),
+                         limit_moves=other.get("limit_moves", True))  # fmt: skip
         found += [
             r
             for r in finished_by_key(run_records(path.parent)).values()

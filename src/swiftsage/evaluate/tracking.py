@@ -7,11 +7,10 @@ Used when ``logger=wandb`` (offline by default: ``wandb sync`` uploads later; ``
 from __future__ import annotations
 
 import statistics
+from collections.abc import Mapping
 from dataclasses import asdict
 from pathlib import Path
 from typing import Any
-
-from omegaconf import DictConfig
 
 from swiftsage.evaluate.records import EpisodeRecord
 from swiftsage.evaluate.results import Results
@@ -20,15 +19,15 @@ from swiftsage.evaluate.results import Results
 class WandbTracker:
     """One W&B run per evaluation."""
 
-    def __init__(self, settings: DictConfig, *, name: str, config: dict[str, Any],
+    def __init__(self, settings: Mapping[str, Any], *, name: str, config: dict[str, Any],
                  save_dir: Path) -> None:  # fmt: skip
         import wandb
 
         save_dir.mkdir(parents=True, exist_ok=True)
         self._wandb = wandb
         self.run = wandb.init(
-            project=settings.project, group=settings.get("group"), name=name,
-            tags=[*(settings.get("tags") or []), "evaluate"], mode=settings.mode,
+            project=settings["project"], group=settings.get("group"), name=name,
+            tags=[*(settings.get("tags") or []), "evaluate"], mode=settings["mode"],
             dir=str(save_dir), config=config, reinit="finish_previous",
         )  # fmt: skip
         self._scores: list[int] = []
@@ -36,11 +35,10 @@ class WandbTracker:
         self._actions = 0
 
     @classmethod
-    def from_config(cls, cfg: DictConfig, *, name: str, config: dict[str, Any],
+    def from_config(cls, logger: Mapping[str, Any], *, name: str, config: dict[str, Any],
                     save_dir: Path) -> WandbTracker | None:  # fmt: skip
-        """A tracker when ``cfg.logger`` is the W&B logger, else ``None``."""
-        logger = cfg.get("logger")
-        if not logger or not str(logger.get("_target_", "")).endswith("WandbLogger"):
+        """A tracker when ``logger/`` (a ``_target_`` node) is the W&B logger, else ``None``."""
+        if not str(logger.get("_target_", "")).endswith("WandbLogger"):
             return None
         return cls(logger, name=name, config=config, save_dir=save_dir)
 

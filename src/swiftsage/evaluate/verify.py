@@ -15,17 +15,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from hydra.utils import instantiate
-from omegaconf import DictConfig, OmegaConf
-
 from swiftsage.agents.base import Agent, Decision, EpisodeInfo
-from swiftsage.env import EnvPool, JvmOptions
-from swiftsage.evaluate.bundle import Bundle, read_bundle, recorded_calls
+from swiftsage.env import EnvConfig, open_pool
+from swiftsage.evaluate.bundle import Bundle, recorded_calls
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.evaluate.provenance import SIMULATOR_KEY, current_versions
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, finished_by_key, run_records
-from swiftsage.evaluate.runner import Evaluator
-from swiftsage.evaluate.session import settings_from
+from swiftsage.evaluate.runner import EvalSettings, Evaluator
 from swiftsage.llm.cache import CachedResponse, ResponseCache
 
 log = logging.getLogger(__name__)
@@ -65,18 +61,11 @@ class RecordedSwift:
         return self._agent.act(view, list(recorded) if self._wants else None)
 
 
-def replay_factory(cfg: DictConfig, bundle: Bundle) -> Callable[[], Agent]:
-    """The bundle's agent with its runtime parts, Swift's context builder instead of Swift."""
-    from swiftsage.agents.factory import PARTS
-    from swiftsage.swift.context import ContextBuilder
-
-    build = instantiate(cfg.agent.build)
-    names = list(cfg.agent.get("parts", ["sage"] if cfg.agent.uses_llm else []))
-    parts: dict[str, Any] = {name: PARTS[name](cfg) for name in names}
-    if cfg.agent.uses_swift:
-        parts["contexts"] = ContextBuilder.from_data_config(cfg.data)
+def replay_factory(make_agent: Callable[[], Agent], bundle: Bundle) -> Callable[[], Agent]:
+    """The bundle's agent (built with Swift's context builder instead of Swift), handed the
+    recorded candidates."""
     recorded = {(r.task_id, r.variation): r for r in bundle.records}
-    return lambda: RecordedSwift(build(**parts), recorded)
+    return lambda: RecordedSwift(make_agent(), recorded)
 
 
 @dataclass(frozen=True)
@@ -169,67 +158,59 @@ class VerifyReport:
         return "\n".join(lines) + "\n"
 
 
-def prepare_replay(bundle: Bundle, workdir: Path, num_workers: int) -> DictConfig:
-    """The bundle's config pointed at ``workdir``: its cache, its demonstrations, offline."""
-    cfg = OmegaConf.create(OmegaConf.to_container(bundle.config))
-    cfg.paths.artifacts = str(workdir / "artifacts")
-    cfg.paths.outputs = str(workdir / "outputs")
-    cfg.env.num_workers = num_workers
-    cfg.eval.batch_swift = False
-    cfg.progress = False
-    if cfg.agent.uses_llm:
-        cfg.llm.cache = True
-        cfg.llm.cache_only = True
-        cfg.llm.cache_dir = str(workdir / "llm_cache")
-        cache = ResponseCache(Path(cfg.llm.cache_dir))
+def stage_replay(bundle: Bundle, cache_dir: Path | None, trajectories: Path | None) -> None:
+    """Put the bundle's LLM responses into the cache at ``cache_dir`` and its
+    demonstrations' trajectories into the oracle store ``trajectories``."""
+    if cache_dir is not None:
+        cache = ResponseCache(cache_dir)
         for row in bundle.responses:
             response = CachedResponse(
                 row["text"], row["prompt_tokens"], row["completion_tokens"], row["cost_usd"]
             )
             cache.put(row["key"], row["model"], response)
-    if bundle.demo_shards:
+    if bundle.demo_shards and trajectories is not None:
         from swiftsage.data.demos import DEMO_SPLIT
-        from swiftsage.data.prepare import trajectory_store_dir
 
-        store = trajectory_store_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env) / DEMO_SPLIT
+        store = trajectories / DEMO_SPLIT
         store.mkdir(parents=True, exist_ok=True)
         for task, data in bundle.demo_shards.items():
             (store / f"{task}.jsonl").write_bytes(data)
-    return cfg
 
 
-def verify_bundle(path: Path, workdir: Path, *, num_workers: int = 1) -> VerifyReport:
-    """Replay every episode of the bundle at ``path``; compare it with its record."""
-    bundle = read_bundle(path)
+def verify_bundle(
+    bundle: Bundle,
+    workdir: Path,
+    make_agent: Callable[[], Agent],
+    *,
+    env: EnvConfig,
+    settings: EvalSettings,
+) -> VerifyReport:
+    """Replay every episode of ``bundle`` with agents of ``make_agent`` (its agent, staged
+    by :func:`stage_replay`) in the pool ``env`` describes; compare each with its record."""
     versions = current_versions()
     bundle_versions = bundle.manifest.versions
     if bundle_versions.get(SIMULATOR_KEY) != versions[SIMULATOR_KEY]:
         log.warning(
-            "bundle %s was made with ScienceWorld %s, this is %s: reporting what differs",
-            path,
+            "the bundle was made with ScienceWorld %s, this is %s: reporting what differs",
             bundle_versions.get(SIMULATOR_KEY),
             versions[SIMULATOR_KEY],
         )
-    workdir = Path(workdir)
-    cfg = prepare_replay(bundle, workdir, num_workers)
-    replay_log = workdir / "replay" / "episodes.jsonl"
+    replay_log = Path(workdir) / "replay" / "episodes.jsonl"
     replay_log.unlink(missing_ok=True)
-    make_agent = replay_factory(cfg, bundle)
-    options = JvmOptions(tuple(cfg.env.java_opts), cfg.env.quiet, cfg.env.deterministic)
+    replaying = replay_factory(make_agent, bundle)
     by_hash: dict[str, list[EpisodeRecord]] = {}
     for record in bundle.records:
         by_hash.setdefault(record.config_hash, []).append(record)
     seconds = 0.0
-    with EnvPool(num_workers, options, max_attempts=cfg.env.max_attempts,
-                 start_timeout_s=cfg.env.start_timeout_s) as pool:  # fmt: skip
+    with open_pool(env, worlds_per_jvm=1) as pool:
         for digest, records in by_hash.items():
             evaluator = Evaluator(
                 pool,
-                make_agent,
-                agent_name=str(cfg.agent.name),
+                replaying,
+                agent_name=bundle.manifest.agent,
                 config_hash=digest,
                 episode_log=EpisodeLog(replay_log),
-                settings=settings_from(cfg),
+                settings=settings,
                 progress=False,
             )
             summary = evaluator.run([(r.task_id, r.variation) for r in records])

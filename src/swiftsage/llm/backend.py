@@ -17,13 +17,11 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
-
 from swiftsage.errors import ConfigError
 from swiftsage.llm.activity import ACTIVITY
 from swiftsage.llm.budget import Budget
 from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
-from swiftsage.llm.config import RateLimitConfig, RetryConfig
+from swiftsage.llm.config import LLMConfig, RateLimitConfig, RetryConfig
 from swiftsage.llm.credentials import read_api_key
 from swiftsage.llm.errors import CacheMiss, LLMError, LLMTimeout
 from swiftsage.llm.limits import RateLimiter
@@ -132,11 +130,12 @@ class LLM:
         self.cache_only = cache_only
 
     @classmethod
-    def from_config(cls, cfg: Any, *, budget_ledger: Path | None = None) -> LLM:
-        """Build from an ``llm/`` config; fails here (before any episode) on a missing key."""
+    def from_config(cls, cfg: LLMConfig, *, budget_ledger: Path | None = None) -> LLM:
+        """The ``llm/`` option's LLM; fails here (before any episode) on a missing key. Its
+        ``custom_provider`` is a ``_target_`` node, built with ``hydra.utils.instantiate``."""
         from hydra.utils import instantiate
 
-        cache_only = bool(cfg.get("cache_only", False))
+        cache_only = cfg.cache_only
         if cache_only and not cfg.cache:
             raise ConfigError(f"llm={cfg.name}: llm.cache_only needs llm.cache=true")
         # a cache-only LLM never calls its provider: no key, no in-process model
@@ -159,11 +158,9 @@ class LLM:
             temperature=cfg.temperature,
             max_tokens=cfg.max_tokens,
             timeout_s=cfg.timeout_s,
-            params=OmegaConf.to_container(cfg.params, resolve=True)
-            if isinstance(cfg.params, DictConfig)
-            else dict(cfg.params),
-            retry=RetryConfig(**cfg.retry),
-            rate_limit=RateLimitConfig(**cfg.rate_limit),
+            params=dict(cfg.params),
+            retry=cfg.retry,
+            rate_limit=cfg.rate_limit,
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
             budget=budget,
             cache_only=cache_only,

@@ -10,7 +10,9 @@ from __future__ import annotations
 
 import string
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+
+from omegaconf import MISSING
 
 from swiftsage.rules.world import ROOMS
 
@@ -19,23 +21,18 @@ _NO_PUNCTUATION = str.maketrans("", "", string.punctuation)
 
 @dataclass
 class FilterRules:
-    """The filter's settings (``switch.original.valid_filter``; a typed config node)."""
+    """The filter's settings (``switch.original.valid_filter``, each explained in
+    ``conf/switch/original.yaml``; a typed config node)."""
 
-    added: list[str] = field(default_factory=lambda: ["wait", "wait1"])
-    add_room_doors: bool = True  # ``open door to <room>`` for every room string
-    never_focus: list[str] = field(default_factory=lambda: ["agent", "air"])  # and every room
-    focus_overlap: bool = True  # focus on X only when X shares a word with the task
-    # tasks exempt from that (paper ids; released indices 5–8, 17–20: the find-* tasks,
-    # the lifespan tasks and 2-2)
-    focus_overlap_exempt: list[str] = field(
-        default_factory=lambda: ["4-4", "4-1", "4-2", "4-3", "7-1", "7-3", "7-2", "2-2"]
-    )
-    examine_overlap: bool = True  # likewise for examine X
-    # (released indices 14–16: the inclined-plane tasks)
-    examine_overlap_exempt: list[str] = field(default_factory=lambda: ["9-1", "9-2", "9-3"])
-    drop_door_without_open: bool = True  # anything naming a door but not "open"
-    # [Q-4] words that do not count as shared (none: stopwords such as "in" count)
-    overlap_ignored_words: list[str] = field(default_factory=list)
+    added: list[str] = MISSING
+    add_room_doors: bool = MISSING
+    never_focus: list[str] = MISSING
+    focus_overlap: bool = MISSING
+    focus_overlap_exempt: list[str] = MISSING
+    examine_overlap: bool = MISSING
+    examine_overlap_exempt: list[str] = MISSING
+    drop_door_without_open: bool = MISSING
+    overlap_ignored_words: list[str] = MISSING
 
 
 def task_words(task_description: str) -> set[str]:

@@ -6,7 +6,7 @@ from swiftsage.sage.demos import Demo, DemoBank
 from swiftsage.sage.memory import Memory, SageState, build_memory, parse_look
 from swiftsage.sage.parser import Dropped, ParsedAction, ParseResult, parse_actions
 from swiftsage.sage.prompts import SagePrompts
-from swiftsage.sage.sage import Grounding, Plan, Sage, Selection, build_sage
+from swiftsage.sage.sage import Grounding, Plan, Sage, Selection
 
 __all__ = [
     "ActionError",
@@ -29,7 +29,6 @@ __all__ = [
     "SageState",
     "Selection",
     "build_memory",
-    "build_sage",
     "parse_actions",
     "parse_look",
 ]

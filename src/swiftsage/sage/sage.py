@@ -11,7 +11,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, CallRecord
 from swiftsage.rules.look import clean_look
 from swiftsage.sage.actions import ActionTable
-from swiftsage.sage.config import PromptStyle
+from swiftsage.sage.config import MemoryConfig, PromptConfig, PromptStyle
 from swiftsage.sage.demos import DemoBank
 from swiftsage.sage.memory import SageState, build_memory
 from swiftsage.sage.parser import Dropped, ParsedAction, ParseResult, parse_actions
@@ -88,9 +88,9 @@ class Sage:
         llm: LLM,
         prompts: SagePrompts,
         table: ActionTable,
-        memory_cfg: Any,
+        memory_cfg: MemoryConfig,
         demos: DemoBank | None = None,
-        prompt: Any = None,
+        prompt: PromptConfig | None = None,
     ) -> None:
         self.llm = llm
         self.prompts = prompts
@@ -103,8 +103,8 @@ class Sage:
             self._select = TemplateSet(prompt, ("select",), prompt_name(prompt))
 
     @classmethod
-    def from_config(cls, llm: LLM, prompt: Any, trajectories: Path | None) -> Sage:
-        """Build from a ``prompt/`` config; ``trajectories``: the oracle store for demos."""
+    def from_config(cls, llm: LLM, prompt: PromptConfig, trajectories: Path | None) -> Sage:
+        """Sage for a ``prompt/`` option; ``trajectories``: the oracle store for demos."""
         if PromptStyle(prompt.style) is PromptStyle.original:
             from swiftsage.sage.original import OriginalSage
 
@@ -174,7 +174,7 @@ class Sage:
         (twice with ``select.clean_look_twice``). The reply is used only if it equals a
         candidate exactly [Q-23] (``exact_reply: false``: once stripped).
         """
-        if self._select is None:
+        if self._select is None or self.prompt is None:
             name = prompt_name(self.prompt) if self.prompt is not None else "this prompt"
             raise ConfigError(
                 f"prompt.select is not set in {name}: select_valid needs a prompt option "
@@ -203,16 +203,3 @@ class Sage:
         if not self.prompts.has_system:
             return [user]
         return [{"role": "system", "content": self.prompts.templates.render("system")}, user]
-
-
-def build_sage(cfg: Any, *, budget_ledger: Path | None = None) -> Sage:
-    """Sage from the root config (``llm``, ``prompt``, ``data``, ``env``, ``paths``).
-
-    Demonstrations come from the oracle trajectories that ``prepare`` collected for
-    ``cfg.data``. A missing API key fails here, before any episode starts.
-    """
-    from swiftsage.data.prepare import trajectory_store_dir
-
-    llm = LLM.from_config(cfg.llm, budget_ledger=budget_ledger)
-    trajectories = trajectory_store_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env)
-    return Sage.from_config(llm, cfg.prompt, trajectories)

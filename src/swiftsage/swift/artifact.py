@@ -3,8 +3,7 @@
 Besides the model and tokenizer it holds ``swiftsage.json`` (:class:`SwiftMeta`: the data
 format, K and step filter it was trained for, the best dev loss and step) and the resolved
 config (secrets removed). The folder name hashes everything that shapes the trained
-weights (the dataset, the model config without inference settings, the optimisation
-settings), so per-device batch size, workers, precision or logger never fork it.
+weights (``swiftsage.config.paths.swift_key``).
 """
 
 from __future__ import annotations
@@ -15,18 +14,11 @@ from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
 from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
-from swiftsage.data.prepare import dataset_dir
 from swiftsage.errors import ConfigError, SwiftsageError
-from swiftsage.hashing import config_hash
 
 META_FILE = "swiftsage.json"
-# model.* settings that do not change the trained weights
-_UNHASHED_MODEL_KEYS = ("name", "generation")
-_UNHASHED_TRAIN_KEYS = ("batch_size", "eval_batch_size", "num_workers", "num_threads")
-_HASHED_TRAINER_KEYS = ("max_steps", "gradient_clip_val", "gradient_clip_algorithm")
 
 
 class MissingArtifactError(SwiftsageError):
@@ -63,31 +55,6 @@ def check_trained_for(trained_format: str, trained_k: int, data_format: str, k: 
             f"data.k={k}: use data.format={trained_format} data.k={trained_k}, or train a "
             "checkpoint for this data"
         )
-
-
-def prepared_dir(cfg: DictConfig) -> Path:
-    """``<artifacts>/data/<hash>``: where ``prepare`` writes the dataset that ``cfg`` describes."""
-    return dataset_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env)
-
-
-def swift_key(cfg: DictConfig) -> dict[str, Any]:
-    """The config content that names the artifact folder."""
-    model = OmegaConf.to_container(cfg.model, resolve=True, enum_to_str=True)
-    for key in _UNHASHED_MODEL_KEYS:
-        model.pop(key, None)
-    for key in _UNHASHED_TRAIN_KEYS:
-        model["train"].pop(key, None)
-    trainer = {key: cfg.trainer.get(key) for key in _HASHED_TRAINER_KEYS}
-    return {
-        "data": prepared_dir(cfg).name,
-        "model": model,
-        "trainer": trainer,
-    }
-
-
-def swift_dir(cfg: DictConfig) -> Path:
-    """``<artifacts>/swift/<hash>``: where the Swift trained under ``cfg`` is exported."""
-    return Path(cfg.paths.artifacts) / "swift" / config_hash(swift_key(cfg))
 
 
 def export_artifact(

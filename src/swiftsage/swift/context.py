@@ -6,8 +6,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from omegaconf import DictConfig
-
+from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import ExecutedStep, Formatter, V4Formatter, make_formatter
 from swiftsage.data.selection import StepFilter
 from swiftsage.errors import ConfigError
@@ -40,7 +39,7 @@ class ContextBuilder:
         )
 
     @classmethod
-    def from_data_config(cls, data: DictConfig) -> ContextBuilder:
+    def from_data_config(cls, data: DataConfig) -> ContextBuilder:
         """The builder for the dataset that ``data`` describes (its format, K and filter)."""
         down = data.downsample
         return cls.create(data.format, data.k, down.drop_actions, down.drop_action_prefixes)

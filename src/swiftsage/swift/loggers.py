@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -10,16 +11,8 @@ from typing import Any
 from hydra.utils import instantiate
 from lightning.pytorch.loggers import Logger, WandbLogger
 from lightning.pytorch.utilities import rank_zero_only
-from omegaconf import DictConfig, OmegaConf
-
-from swiftsage.llm.credentials import redact_secrets
 
 log = logging.getLogger(__name__)
-
-
-def resolved_config(cfg: DictConfig) -> dict[str, Any]:
-    """The whole config, interpolations resolved, secrets removed."""
-    return redact_secrets(cfg)
 
 
 @dataclass
@@ -30,18 +23,20 @@ class RunLogger:
     upload_best: bool = False
 
     @classmethod
-    def from_config(cls, node: DictConfig | None, save_dir: Path) -> RunLogger:
-        """Instantiate ``logger/<option>``; ``upload_best`` is ours, the rest the logger's."""
-        if not node or "_target_" not in node:
+    def from_config(cls, node: Mapping[str, Any], save_dir: Path) -> RunLogger:
+        """``logger/<option>``, a ``_target_`` node (empty: none); ``upload_best`` is ours,
+        the rest the logger's."""
+        if "_target_" not in node:
             return cls(None)
-        settings = OmegaConf.to_container(node, resolve=True)
+        settings = dict(node)
         upload_best = bool(settings.pop("upload_best", False))
         save_dir.mkdir(parents=True, exist_ok=True)
         return cls(instantiate(settings, save_dir=str(save_dir)), upload_best)
 
-    def log_config(self, cfg: DictConfig) -> None:
+    def log_config(self, config: Mapping[str, Any]) -> None:
+        """Log the run's config (resolved, secrets removed) as its hyperparameters."""
         if self.logger is not None:
-            self.logger.log_hyperparams(resolved_config(cfg))
+            self.logger.log_hyperparams(dict(config))
 
     @rank_zero_only
     def log_artifact(self, path: Path, name: str, metadata: dict[str, Any]) -> None:

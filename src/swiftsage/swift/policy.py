@@ -3,23 +3,20 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import asdict
 from pathlib import Path
 
 import torch
 from hydra.utils import instantiate
-from omegaconf import DictConfig
 from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
+from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import ExecutedStep
-from swiftsage.swift.artifact import (
-    MissingArtifactError,
-    check_trained_for,
-    is_artifact,
-    read_meta,
-    swift_dir,
-)
+from swiftsage.errors import ConfigError
+from swiftsage.swift.artifact import MissingArtifactError, check_trained_for, is_artifact, read_meta
 from swiftsage.swift.backbone import load_pretrained
 from swiftsage.swift.beam_search import beam_search
+from swiftsage.swift.config import ModelConfig
 from swiftsage.swift.context import ContextBuilder
 
 
@@ -123,26 +120,32 @@ class SwiftPolicy:
         return ranked
 
 
-def load_policy(cfg: DictConfig, *, device: str = "auto") -> SwiftPolicy:
-    """The Swift that ``cfg`` describes: its trained artifact, or a released checkpoint.
+def load_policy(
+    model_cfg: ModelConfig, data: DataConfig, artifact: Path, *, device: str = "auto"
+) -> SwiftPolicy:
+    """The Swift ``model_cfg`` describes: the one trained here (exported to ``artifact``),
+    or a released checkpoint (``model.backbone``, built with ``hydra.utils.instantiate``).
 
-    Inference settings come from ``cfg.model.generation``; the data format and K must be
-    those the checkpoint was trained for.
+    Inference settings come from ``model.generation``; the data format and K must be those
+    the checkpoint was trained for.
     """
-    model_cfg, data = cfg.model, cfg.data
-    generation = dict(model_cfg.generation)
+    generation = asdict(model_cfg.generation)
     if model_cfg.trainable:
-        path = swift_dir(cfg)
-        if not is_artifact(path):
+        if not is_artifact(artifact):
             raise MissingArtifactError(
-                f"no trained Swift for this config at {path}; train it with `python run.py "
+                f"no trained Swift for this config at {artifact}; train it with `python run.py "
                 f"recipe=train data={data.name} model={model_cfg.name}` (plus this run's "
                 "other data/model/trainer overrides)"
             )
         return SwiftPolicy.from_artifact(
-            path, data_format=data.format, k=data.k, device=device, **generation
+            artifact, data_format=data.format, k=data.k, device=device, **generation
         )
     trained_for = model_cfg.trained_for
+    if trained_for is None:
+        raise ConfigError(
+            f"model={model_cfg.name} is not trained here (trainable: false): model.trained_for "
+            "must say which data format and K it reads"
+        )
     check_trained_for(trained_for.format, trained_for.k, data.format, data.k)
     model, tokenizer = instantiate(model_cfg.backbone).load(None)
     return SwiftPolicy(

@@ -4,29 +4,25 @@ from __future__ import annotations
 
 import logging
 import shutil
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import torch
 from hydra.utils import instantiate
 from lightning import Callback, Trainer, seed_everything
 from lightning.pytorch.callbacks import ModelCheckpoint
-from omegaconf import DictConfig, ListConfig, OmegaConf
+from omegaconf import OmegaConf
 from transformers import PreTrainedTokenizerBase
 
+from swiftsage.data.config import DataConfig
 from swiftsage.errors import ConfigError, SwiftsageError
-from swiftsage.swift.artifact import (
-    SwiftMeta,
-    export_artifact,
-    is_artifact,
-    prepared_dir,
-    read_meta,
-    swift_dir,
-)
+from swiftsage.swift.artifact import SwiftMeta, export_artifact, is_artifact, read_meta
 from swiftsage.swift.checkpoint_io import AtomicCheckpointIO
+from swiftsage.swift.config import ModelConfig, TrainConfig
 from swiftsage.swift.datamodule import SwiftDataModule
-from swiftsage.swift.loggers import RunLogger, resolved_config
+from swiftsage.swift.loggers import RunLogger
 from swiftsage.swift.module import SwiftModule
 
 log = logging.getLogger(__name__)
@@ -50,40 +46,49 @@ class TrainResult:
 
 
 def train_swift(
-    cfg: DictConfig,
+    model_cfg: ModelConfig,
+    data: DataConfig,
+    dataset: Path,
+    out: Path,
     output_dir: Path,
     *,
+    trainer: Mapping[str, Any],
+    logger: Mapping[str, Any],
+    config: Mapping[str, Any],
+    force: bool = False,
     resume: bool = False,
     callbacks: Sequence[Callback] = (),
 ) -> TrainResult:
-    """Train ``cfg.model`` on ``cfg.data``'s prepared dataset, or reuse the existing artifact.
+    """Train ``model_cfg`` on the dataset ``data`` prepared in ``dataset`` and export it to
+    ``out``, or reuse the artifact already there (``force``: train again).
 
-    Checkpoints go to ``<artifact>.work/checkpoints`` (``last.ckpt`` and the best by dev
-    loss); ``resume`` continues from ``last.ckpt``. The best checkpoint is exported with
-    ``save_pretrained`` to :func:`swift_dir` and the work folder removed.
+    ``trainer`` and ``logger`` are ``_target_`` nodes (``trainer/``, ``logger/``);
+    ``config``, the run's config without secrets, is logged and saved with the artifact.
+    Checkpoints go to ``<out>.work/checkpoints`` (``last.ckpt`` and the best by dev loss);
+    ``resume`` continues from ``last.ckpt``. The best checkpoint is exported with
+    ``save_pretrained`` and the work folder removed.
     """
-    model_cfg = cfg.model
     if not model_cfg.trainable:
         raise ConfigError(
             f"model={model_cfg.name} is a released checkpoint for evaluation only; train "
             "model=flan_t5_large (the paper's), flan_t5_base, flan_t5_small, or model=t5_tiny "
             "offline"
         )
-    if str(cfg.trainer.accelerator) in ("gpu", "cuda") and not torch.cuda.is_available():
+    accelerator = str(trainer.get("accelerator", "auto"))
+    if accelerator in ("gpu", "cuda") and not torch.cuda.is_available():
         raise ConfigError(
-            f"trainer.accelerator={cfg.trainer.accelerator} but this machine has no CUDA GPU; "
+            f"trainer.accelerator={accelerator} but this machine has no CUDA GPU; "
             "train on the CPU with trainer=cpu"
         )
-    out = swift_dir(cfg)
-    if is_artifact(out) and not cfg.force:
+    if is_artifact(out) and not force:
         log.info("reusing the trained Swift at %s (force=true retrains)", out)
         return TrainResult(out, read_meta(out), trained=False)
-    data_dir = _require_dataset(cfg)
+    _require_dataset(data, dataset)
 
     if model_cfg.train.num_threads:
         torch.set_num_threads(model_cfg.train.num_threads)
     seed_everything(model_cfg.train.seed, workers=True, verbose=False)
-    module, tokenizer, datamodule = _build(model_cfg, data_dir)
+    module, tokenizer, datamodule = _build(model_cfg, dataset)
     checkpoints = out.with_name(out.name + ".work") / "checkpoints"
     ckpt_path = _resume_from(checkpoints, resume)
     checkpoint = ModelCheckpoint(
@@ -94,20 +99,33 @@ def train_swift(
         save_top_k=1,
         save_last=True,
     )
-    run_logger = RunLogger.from_config(cfg.logger, output_dir)
-    run_logger.log_config(cfg)
-    trainer = _trainer(cfg, output_dir, [checkpoint, *callbacks], run_logger)
+    run_logger = RunLogger.from_config(logger, output_dir)
+    run_logger.log_config(config)
+    lightning = _trainer(trainer, model_cfg.train, output_dir, [checkpoint, *callbacks],
+                         run_logger)  # fmt: skip
     try:
-        trainer.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
+        lightning.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
     except RuntimeError as err:
         if _is_out_of_memory(err):
-            raise _out_of_memory(cfg, trainer.global_step, err) from err
+            raise _out_of_memory(model_cfg, lightning.global_step, err) from err
         raise
-    if trainer.fast_dev_run or not trainer.is_global_zero:
+    if lightning.fast_dev_run or not lightning.is_global_zero:
         run_logger.finish()
         return TrainResult(None, None, trained=True)
 
-    meta = _export_best(cfg, module, tokenizer, datamodule, checkpoint, trainer.global_step, out)
+    meta = SwiftMeta(
+        data_format=str(data.format),
+        k=int(data.k),
+        drop_actions=list(data.downsample.drop_actions),
+        drop_action_prefixes=list(data.downsample.drop_action_prefixes),
+        max_source_length=int(model_cfg.max_source_length),
+        model=str(model_cfg.name),
+        dataset=dataset.name,
+        config_hash=out.name,
+        global_step=lightning.global_step,
+        lengths=[asdict(lengths) for lengths in datamodule.lengths],
+    )
+    meta = _export_best(meta, module, tokenizer, checkpoint, out, config)
     run_logger.log_artifact(out, f"swift-{out.name}", asdict(meta))
     run_logger.finish()
     shutil.rmtree(checkpoints.parent, ignore_errors=True)
@@ -115,7 +133,7 @@ def train_swift(
 
 
 def _build(
-    model_cfg: DictConfig, data_dir: Path
+    model_cfg: ModelConfig, data_dir: Path
 ) -> tuple[SwiftModule, PreTrainedTokenizerBase, SwiftDataModule]:
     """The LightningModule around the configured network, its tokenizer and the data."""
     train = model_cfg.train
@@ -136,15 +154,16 @@ def _build(
 
 
 def _trainer(
-    cfg: DictConfig, output_dir: Path, callbacks: list[Callback], run_logger: RunLogger
+    settings: Mapping[str, Any],
+    train: TrainConfig,
+    output_dir: Path,
+    callbacks: list[Callback],
+    run_logger: RunLogger,
 ) -> Trainer:
-    """``cfg.trainer`` with accumulation and validation interval counted in optimizer steps."""
-    train = cfg.model.train
-    accumulate = _accumulation(
-        train.effective_batch_size, train.batch_size, world_size(cfg.trainer)
-    )
+    """``trainer/`` with accumulation and validation interval counted in optimizer steps."""
+    accumulate = _accumulation(train.effective_batch_size, train.batch_size, world_size(settings))
     trainer: Trainer = instantiate(
-        cfg.trainer,
+        settings,
         callbacks=callbacks,
         logger=run_logger.logger or False,
         accumulate_grad_batches=accumulate,
@@ -152,7 +171,7 @@ def _trainer(
         check_val_every_n_epoch=None,
         use_distributed_sampler=False,  # the length-grouped sampler shards batches itself
         default_root_dir=str(output_dir),
-        precision=supported_precision(cfg.trainer.precision),
+        precision=supported_precision(settings["precision"]),
         plugins=[AtomicCheckpointIO()],
     )
     log.info(
@@ -165,17 +184,16 @@ def _trainer(
     return trainer
 
 
-def _require_dataset(cfg: DictConfig) -> Path:
-    path = prepared_dir(cfg)
-    if not (path / "dataset").exists():
-        command = f"python run.py recipe=prepare data={cfg.data.name}"
-        if str(cfg.paths.artifacts) != "artifacts":
-            command += f" paths.artifacts={cfg.paths.artifacts}"
+def _require_dataset(data: DataConfig, dataset: Path) -> None:
+    if not (dataset / "dataset").exists():
+        command = f"python run.py recipe=prepare data={data.name}"
+        artifacts = dataset.parent.parent  # datasets live in <artifacts>/data/<hash>
+        if str(artifacts) != "artifacts":
+            command += f" paths.artifacts={artifacts}"
         raise MissingDatasetError(
-            f"no prepared dataset for data={cfg.data.name} at {path}; make it first with "
+            f"no prepared dataset for data={data.name} at {dataset}; make it first with "
             f"`{command}` (with the same data.* overrides as this run)"
         )
-    return path
 
 
 def _resume_from(checkpoints: Path, resume: bool) -> str | None:
@@ -195,11 +213,11 @@ def _resume_from(checkpoints: Path, resume: bool) -> str | None:
     return None
 
 
-def world_size(trainer: DictConfig) -> int:
+def world_size(trainer: Mapping[str, Any]) -> int:
     """How many processes ``trainer`` will train with (devices x nodes), as Lightning counts."""
     devices = trainer.get("devices", "auto")
     accelerator = str(trainer.get("accelerator", "auto"))
-    if isinstance(devices, list | ListConfig):
+    if isinstance(devices, Sequence) and not isinstance(devices, str):
         count = len(devices)
     elif isinstance(devices, str) and "," in devices:
         count = len([d for d in devices.split(",") if d.strip()])
@@ -246,13 +264,13 @@ def _is_out_of_memory(err: BaseException) -> bool:
     )
 
 
-def _out_of_memory(cfg: DictConfig, step: int, err: BaseException) -> OutOfMemory:
-    train = cfg.model.train
+def _out_of_memory(model_cfg: ModelConfig, step: int, err: BaseException) -> OutOfMemory:
+    train = model_cfg.train
     when = "on the first batch" if step == 0 else f"at step {step}"
     smaller = max(1, train.batch_size // 2)
     return OutOfMemory(
-        f"out of memory {when} with model={cfg.model.name}, model.train.batch_size="
-        f"{train.batch_size} and model.max_source_length={cfg.model.max_source_length} "
+        f"out of memory {when} with model={model_cfg.name}, model.train.batch_size="
+        f"{train.batch_size} and model.max_source_length={model_cfg.max_source_length} "
         f"({str(err).splitlines()[0][:160]}). The longest batch comes first, so a setting "
         f"that passes the first step fits: try model.train.batch_size={smaller} (gradient "
         f"accumulation keeps the effective batch at model.train.effective_batch_size="
@@ -262,14 +280,14 @@ def _out_of_memory(cfg: DictConfig, step: int, err: BaseException) -> OutOfMemor
 
 
 def _export_best(
-    cfg: DictConfig,
+    meta: SwiftMeta,
     module: SwiftModule,
     tokenizer: PreTrainedTokenizerBase,
-    datamodule: SwiftDataModule,
     checkpoint: ModelCheckpoint,
-    global_step: int,
     out: Path,
+    config: Mapping[str, Any],
 ) -> SwiftMeta:
+    """Export the best checkpoint by dev loss (or the last weights) with ``config``."""
     best_step = best_loss = None
     if checkpoint.best_model_path:
         state = torch.load(checkpoint.best_model_path, map_location="cpu", weights_only=False)
@@ -277,22 +295,8 @@ def _export_best(
         best_step, best_loss = state["global_step"], float(checkpoint.best_model_score)
     else:
         log.warning("no validation ran (max_steps < val_every_n_steps): exporting the last weights")
-    down = cfg.data.downsample
-    meta = SwiftMeta(
-        data_format=str(cfg.data.format),
-        k=int(cfg.data.k),
-        drop_actions=list(down.drop_actions),
-        drop_action_prefixes=list(down.drop_action_prefixes),
-        max_source_length=int(cfg.model.max_source_length),
-        model=str(cfg.model.name),
-        dataset=prepared_dir(cfg).name,
-        config_hash=out.name,
-        best_step=best_step,
-        best_val_loss=best_loss,
-        global_step=global_step,
-        lengths=[asdict(lengths) for lengths in datamodule.lengths],
-    )
-    config_yaml = OmegaConf.to_yaml(OmegaConf.create(resolved_config(cfg)))
+    meta = replace(meta, best_step=best_step, best_val_loss=best_loss)
+    config_yaml = OmegaConf.to_yaml(OmegaConf.create(dict(config)))
     export_artifact(module.model, tokenizer, meta, out, config_yaml)
     log.info("exported the best Swift (step %s, dev loss %s) to %s", best_step, best_loss, out)
     return meta

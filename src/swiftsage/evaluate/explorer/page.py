@@ -10,6 +10,7 @@ from typing import Any
 
 from omegaconf import OmegaConf
 
+from swiftsage.evaluate.config import ExplorerConfig
 from swiftsage.evaluate.explorer.data import RunData, page_data, representative
 from swiftsage.evaluate.explorer.tags import TagRules
 from swiftsage.evaluate.records import CONFIG_FILE, run_records
@@ -39,15 +40,15 @@ def load_run(folder: Path, episodes: set[tuple[str, int]] | None = None) -> RunD
     )
 
 
-def write_page(path: Path, runs: Sequence[RunData], explorer_cfg: Any, title: str) -> Path:
-    rules = TagRules.from_config(explorer_cfg, runs[0].step_limit if runs else 0)
-    data = page_data(runs, rules, dict(explorer_cfg.module_colours), title)
+def write_page(path: Path, runs: Sequence[RunData], explorer: ExplorerConfig, title: str) -> Path:
+    rules = TagRules.from_config(explorer, runs[0].step_limit if runs else 0)
+    data = page_data(runs, rules, dict(explorer.module_colours), title)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(render_page(data), encoding="utf-8")
     return path
 
 
-def write_explorer(folder: Path, explorer_cfg: Any, compare: Iterable[Path] = ()) -> Path:
+def write_explorer(folder: Path, explorer: ExplorerConfig, compare: Iterable[Path] = ()) -> Path:
     """``<folder>/explorer.html`` for one run, with the same episodes of the ``compare`` runs
     (e.g. the oracle's) embedded for the diff view."""
     main = load_run(folder)
@@ -55,12 +56,12 @@ def write_explorer(folder: Path, explorer_cfg: Any, compare: Iterable[Path] = ()
     others = [load_run(f, episodes) for f in compare if Path(f) != Path(folder)]
     title = f"{main.label}: trajectory explorer"
     return write_page(folder / "explorer.html", [main, *(o for o in others if o.records)],
-                      explorer_cfg, title)  # fmt: skip
+                      explorer, title)  # fmt: skip
 
 
-def write_index(path: Path, folders: Sequence[Path], explorer_cfg: Any, title: str) -> Path:
+def write_index(path: Path, folders: Sequence[Path], explorer: ExplorerConfig, title: str) -> Path:
     """One page over several runs (``recipe=report``): pick a run, diff against any other."""
-    return write_page(path, [load_run(f) for f in folders], explorer_cfg, title)
+    return write_page(path, [load_run(f) for f in folders], explorer, title)
 
 
 def oracle_runs(runs_root: Path) -> list[Path]:

@@ -21,6 +21,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+from swiftsage.evaluate.config import ExplorerConfig
 from swiftsage.evaluate.records import EpisodeRecord, StepLog
 
 TAG_LABELS = {
@@ -39,14 +40,14 @@ class TagRules:
     """The thresholds and phrases of the rules (``explorer/`` config group)."""
 
     step_limit: int
-    loop_max_period: int = 2
-    loop_min_repeats: int = 3
-    invalid_streak: int = 3
-    invalid_phrases: tuple[str, ...] = ("No known action matches that input.",)
-    budget_phrases: tuple[str, ...] = ("BudgetExceeded", "budget")
+    loop_max_period: int
+    loop_min_repeats: int
+    invalid_streak: int
+    invalid_phrases: tuple[str, ...]
+    budget_phrases: tuple[str, ...]
 
     @classmethod
-    def from_config(cls, cfg: Any, step_limit: int) -> TagRules:
+    def from_config(cls, cfg: ExplorerConfig, step_limit: int) -> TagRules:
         return cls(
             step_limit=step_limit,
             loop_max_period=cfg.loop_max_period,
