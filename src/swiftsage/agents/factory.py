@@ -18,14 +18,19 @@ from hydra.utils import instantiate
 
 from swiftsage.agents.base import Agent
 from swiftsage.agents.config import AgentConfig, Part, SwitchConfig, SwitchPolicy
+from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
 from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, LLMConfig
+from swiftsage.sage.config import PromptConfig
 
 if TYPE_CHECKING:
     from swiftsage.baselines.demos import TrajectoryDemos
     from swiftsage.baselines.rerank import SentenceReranker
     from swiftsage.sage.sage import Sage
     from swiftsage.swift.context import ContextBuilder
+
+
+PromptOption = PromptConfig | SayCanPromptConfig | ReActPromptConfig  # a prompt/ option
 
 
 class RunParts:
@@ -35,14 +40,13 @@ class RunParts:
     from. Building Sage or the LLM checks the key, before any episode starts.
     """
 
-    def __init__(self, agent: AgentConfig, llm: LLMConfig, prompt: Any, switch: SwitchConfig,
-                 trajectories: Path, *, budget_ledger: Path | None = None) -> None:  # fmt: skip
+    def __init__(self, agent: AgentConfig, llm: LLMConfig, prompt: PromptOption,
+                 switch: SwitchConfig, trajectories: Path) -> None:  # fmt: skip
         self.agent = agent
         self.llm_config = llm
         self.prompt_config = prompt
         self.switch = switch
         self.trajectories = trajectories
-        self.budget_ledger = budget_ledger
 
     def build(self, parts: Iterable[Part]) -> dict[str, Any]:
         """The named parts by constructor argument; a missing key or model fails here."""
@@ -52,21 +56,33 @@ class RunParts:
     def sage(self) -> Sage:
         from swiftsage.sage.sage import Sage
 
-        return Sage.from_config(self.llm, self.prompt_config, self.trajectories)
+        prompt = self.prompt_config
+        if not isinstance(prompt, PromptConfig):
+            raise ConfigError(
+                f"agent={self.agent.name} builds Sage, which needs one of Sage's prompt "
+                f"options (prompt=sage_paper), got prompt={prompt.name}"
+            )
+        return Sage.from_config(self.llm, prompt, self.trajectories)
 
     @cached_property
     def llm(self) -> LLM:
-        return LLM.from_config(self.llm_config, budget_ledger=self.budget_ledger)
+        return LLM.from_config(self.llm_config)
 
     @property
-    def prompt(self) -> Any:
+    def prompt(self) -> PromptOption:
         return self.prompt_config
 
     @cached_property
     def demos(self) -> TrajectoryDemos:
         from swiftsage.baselines.demos import demos_from_config
 
-        return demos_from_config(self.trajectories, self.prompt_config)
+        prompt = self.prompt_config
+        if isinstance(prompt, PromptConfig):
+            raise ConfigError(
+                f"agent={self.agent.name}: its demonstrations need a baseline's prompt "
+                f"option, got Sage's prompt={prompt.name}"
+            )
+        return demos_from_config(self.trajectories, prompt)
 
     @cached_property
     def reranker(self) -> Any:

@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 
 from swiftsage.agents.config import AGENT_SCHEMAS, AgentConfig, SwitchConfig
-from swiftsage.agents.factory import RunParts
+from swiftsage.agents.factory import PromptOption, RunParts
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
 from swiftsage.config.paths import dataset_dir, runs_dir, swift_dir, trajectory_store_dir
 from swiftsage.data.config import DataConfig
@@ -29,7 +29,6 @@ from swiftsage.sage.config import PromptConfig
 from swiftsage.swift.config import ModelConfig
 
 T = TypeVar("T")
-PromptSchema = PromptConfig | SayCanPromptConfig | ReActPromptConfig
 PROMPT_SCHEMAS: tuple[type, ...] = (PromptConfig, SayCanPromptConfig, ReActPromptConfig)
 
 
@@ -71,7 +70,7 @@ class RunConfig:
     trainer: dict[str, Any]  # a ``lightning.Trainer`` ``_target_`` node
     logger: dict[str, Any]  # a Lightning logger ``_target_`` node, empty for logger=none
     llm: LLMConfig
-    prompt: PromptSchema
+    prompt: PromptOption
     agent: AgentConfig
     eval: EvalConfig
     switch: SwitchConfig
