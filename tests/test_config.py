@@ -4,6 +4,13 @@ from pathlib import Path
 
 import pytest
 from hydra.errors import ConfigCompositionException, MissingConfigException
+from omegaconf import DictConfig, OmegaConf
+
+from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
+from swiftsage.data.config import DataConfig
+from swiftsage.env.config import EnvConfig
+from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.swift.config import ModelConfig
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 
@@ -58,6 +65,45 @@ def test_every_agent_option_composes_and_builds(compose_cfg, option):
     assert callable(instantiate(cfg.agent.build))
 
 
+@pytest.mark.parametrize(
+    ("agent", "override", "named"),
+    [
+        ("swiftsage", "agent.stop.max_steps=many", "max_steps"),
+        ("swiftsage", "agent.parts=[sagee]", "sagee"),
+        ("reflexion", "agent.build.max_trials=two", "max_trials"),
+        ("react", "agent.uses_llm=maybe", "uses_llm"),
+        ("react", "agent/rules=saycan_paper", "SayCanRulesConfig"),
+    ],
+)
+def test_the_agent_schemas_refuse_unknown_keys_and_wrong_types(compose_cfg, agent, override,
+                                                               named):  # fmt: skip
+    with pytest.raises(ConfigCompositionException) as err:
+        compose_cfg(f"agent={agent}", override)
+    assert named in f"{err.value} {err.value.__cause__}"
+
+
+@pytest.mark.parametrize(
+    ("group", "option", "settings", "named"),
+    [
+        ("agent", "swiftsage", "stop: {max_step: 5}", "max_step"),
+        ("agent", "oracle", "parts: [sage]", "parts"),
+        ("agent", "saycan", "rerankr: {device: cpu}", "rerankr"),
+        ("agent", "react", "paper_rw: react_gpt4", "paper_rw"),
+        ("model", "t5_tiny", "max_sorce_length: 128", "max_sorce_length"),
+    ],
+)
+def test_a_misspelt_key_in_an_experiment_file_fails_at_composition(
+    compose_cfg, tmp_path, group, option, settings, named
+):
+    (tmp_path / "experiment").mkdir()
+    (tmp_path / "experiment" / "mine.yaml").write_text(
+        f"# @package _global_\ndefaults:\n  - override /{group}: {option}\n"
+        f"{group}: {{{settings}}}\n"
+    )
+    with pytest.raises(ConfigCompositionException, match=named):
+        compose_cfg("+experiment=mine", f"hydra.searchpath=[file://{tmp_path}]")
+
+
 @pytest.mark.parametrize("option", options("switch"))
 def test_every_switch_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"switch={option}")
@@ -97,3 +143,30 @@ def test_every_agent_rules_preset_composes_and_builds(compose_cfg, option):
     cfg = compose_cfg(f"agent={agent}", f"agent/rules={option}")
     assert cfg.agent.name == agent and cfg.agent.rules.name == option
     assert callable(instantiate(cfg.agent.build))
+
+
+def held_values(node: DictConfig, path: str = "") -> list[str]:
+    """The keys of a schema that hold a value (not ``MISSING``), nested schemas walked."""
+    held = []
+    for key in node:
+        if OmegaConf.is_missing(node, key):
+            continue
+        child = node[key]
+        if isinstance(child, DictConfig) and OmegaConf.get_type(child) not in (dict, None):
+            held += held_values(child, f"{path}{key}.")
+        else:
+            held.append(f"{path}{key}")
+    return held
+
+
+# the defaults no YAML option sets: every task; no released rules under the paper's switch
+SCHEMA_DEFAULTS = {DataConfig: ["tasks"], EvalConfig: ["tasks"], SwitchConfig: ["original"]}
+
+
+@pytest.mark.parametrize(
+    "schema",
+    [EnvConfig, DataConfig, ModelConfig, EvalConfig, SwitchConfig, ExplorerConfig,
+     *AGENT_SCHEMAS.values()],
+)  # fmt: skip
+def test_a_value_the_yaml_sets_is_not_in_the_schema_too(schema):
+    assert held_values(OmegaConf.structured(schema)) == SCHEMA_DEFAULTS.get(schema, [])

@@ -17,13 +17,11 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from omegaconf import DictConfig, OmegaConf
-
 from swiftsage.errors import ConfigError
 from swiftsage.llm.activity import ACTIVITY
 from swiftsage.llm.budget import Budget
 from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
-from swiftsage.llm.config import RateLimitConfig, RetryConfig
+from swiftsage.llm.config import LLMConfig, RateLimitConfig, RetryConfig
 from swiftsage.llm.credentials import read_api_key
 from swiftsage.llm.errors import CacheMiss, LLMError, LLMTimeout
 from swiftsage.llm.limits import RateLimiter
@@ -88,13 +86,6 @@ def _retry_after(err: Exception) -> float | None:
         return None
 
 
-def _plain_params(params: Any) -> dict[str, Any]:
-    """``llm.params`` as a plain dict, its interpolations resolved."""
-    if isinstance(params, DictConfig):
-        params = OmegaConf.to_container(params, resolve=True)
-    return dict(params)
-
-
 class LLM:
     """``complete(messages, **params) -> Completion``: text plus a :class:`CallRecord`.
 
@@ -142,11 +133,12 @@ class LLM:
         self.cache_only = cache_only
 
     @classmethod
-    def from_config(cls, cfg: Any, *, budget_ledger: Path | None = None) -> LLM:
-        """Build from an ``llm/`` config; fails here (before any episode) on a missing key."""
+    def from_config(cls, cfg: LLMConfig, *, budget_ledger: Path | None = None) -> LLM:
+        """The ``llm/`` option's LLM; fails here (before any episode) on a missing key. Its
+        ``custom_provider`` is a ``_target_`` node, built with ``hydra.utils.instantiate``."""
         from hydra.utils import instantiate
 
-        cache_only = bool(cfg.get("cache_only", False))
+        cache_only = cfg.cache_only
         if cache_only and not cfg.cache:
             raise ConfigError(f"llm={cfg.name}: llm.cache_only needs llm.cache=true")
         # a cache-only LLM never calls its provider: no key, no in-process model
@@ -169,9 +161,9 @@ class LLM:
             temperature=cfg.temperature,
             max_tokens=cfg.max_tokens,
             timeout_s=cfg.timeout_s,
-            params=_plain_params(cfg.params),
-            retry=RetryConfig(**cfg.retry),
-            rate_limit=RateLimitConfig(**cfg.rate_limit),
+            params=dict(cfg.params),
+            retry=cfg.retry,
+            rate_limit=cfg.rate_limit,
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
             budget=budget,
             cache_only=cache_only,
