@@ -29,13 +29,12 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from omegaconf import DictConfig
-
 from swiftsage.agents.base import EpisodeInfo
 from swiftsage.agents.react import ReActAgent
 from swiftsage.agents.reflexion import ReflexionAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.baselines.demos import demos_from_config
+from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.evaluate.episode import EnvView
 from swiftsage.jsonl import read_lines
@@ -44,7 +43,8 @@ from swiftsage.sage import Sage, SageState, build_memory
 from swiftsage.tasks import get_task
 
 sys.path.insert(0, str(Path(__file__).parent))
-from sage import TASKS, load_config, record, states  # benchmarks/sage.py
+from common import compose_run
+from sage import TASKS, record, states  # benchmarks/sage.py
 
 PAPER = {"SayCan": 1855.84, "ReAct": 1971.03, "Reflexion": 2983.46, "SwiftSage": 757.07}
 TRIALS = 4
@@ -86,7 +86,7 @@ class Row:
         return (self.plan + self.ground) / BUFFER
 
 
-def measure(cfg: dict[str, DictConfig], store: Path, state: SageState, gold_steps: int) -> Row:
+def measure(cfg: dict[str, RunConfig], store: Path, state: SageState, gold_steps: int) -> Row:
     saycan_prompt = cfg["saycan"].prompt
     saycan = SayCanAgent(None, saycan_prompt, None, demos_from_config(store, saycan_prompt))
     react_prompt = cfg["react"].prompt
@@ -121,8 +121,8 @@ def main() -> None:
     parser.add_argument("--artifacts", default=os.environ.get("SWIFTSAGE_ARTIFACTS", "artifacts"))
     args = parser.parse_args()
     store = record(Path(args.artifacts) / "bench" / "sage", args.tasks)
-    cfg = {name: load_config(f"agent={name}") for name in ("saycan", "react", "reflexion")}
-    cfg["swiftsage"] = load_config("agent=swiftsage")
+    cfg = {name: compose_run(f"agent={name}") for name in ("saycan", "react", "reflexion")}
+    cfg["swiftsage"] = compose_run("agent=swiftsage")
     print(
         "\n| task | step | SayCan | ReAct | Reflexion (4 trials) | reflection call "
         "| Sage plan + ground | SwiftSage, Sage actions |"

@@ -15,10 +15,10 @@ import statistics
 import time
 from collections import defaultdict
 
-from swiftsage.config.schema import DataConfig, DownsampleConfig
+from common import compose_run
 from swiftsage.data.collect import GoldJob, describe_task, replay_gold
 from swiftsage.data.selection import select_variations
-from swiftsage.env import EnvPool, ScienceWorldSession
+from swiftsage.env import EnvConfig, ScienceWorldSession, open_pool
 from swiftsage.tasks import TASK_IDS, get_task
 
 
@@ -35,8 +35,8 @@ def valid_action_cost(session: ScienceWorldSession, job: GoldJob) -> list[float]
     return costs
 
 
-def timed_run(workers: int, jobs: list[tuple]) -> tuple[float, list]:
-    with EnvPool(workers) as pool:
+def timed_run(env: EnvConfig, workers: int, jobs: list[tuple]) -> tuple[float, list]:
+    with open_pool(env, workers=workers, worlds_per_jvm=1) as pool:
         warm = [(("warm", i), jobs[i % len(jobs)][1]) for i in range(workers)]
         list(pool.map_unordered(replay_gold, warm))
         start = time.perf_counter()
@@ -49,9 +49,10 @@ def main() -> None:
     parser.add_argument("--per-task", type=int, default=2)
     parser.add_argument("--tasks", nargs="*", default=list(TASK_IDS))
     args = parser.parse_args()
-    data, down = DataConfig(), DownsampleConfig()
+    run = compose_run()  # data=paper, env=scienceworld
+    data, down, env = run.data, run.data.downsample, run.env
 
-    with EnvPool(1) as pool:
+    with open_pool(env, workers=1, worlds_per_jvm=1) as pool:
         catalog = {
             r.key: r.value for r in pool.map_unordered(describe_task, [(t, t) for t in TASK_IDS])
         }
@@ -69,7 +70,7 @@ def main() -> None:
 
     runs = {}
     for workers in (1, 2):
-        seconds, results = timed_run(workers, jobs)
+        seconds, results = timed_run(env, workers, jobs)
         failed = [r.key for r in results if not r.ok]
         steps = sum(r.value[1].steps for r in results if r.ok)
         runs[workers] = (seconds, results)
@@ -84,7 +85,7 @@ def main() -> None:
     timings = [r.value[1] for r in runs[1][1] if r.ok]
     gold, replay = sum(t.gold_s for t in timings), sum(t.replay_s for t in timings)
     steps = sum(t.steps for t in timings)
-    with EnvPool(1) as pool:
+    with open_pool(env, workers=1, worlds_per_jvm=1) as pool:
         sample = jobs[:: max(1, len(jobs) // 10)]
         costs = [c for r in pool.map_unordered(valid_action_cost, sample) if r.ok for c in r.value]
     valid_ms = 1000 * statistics.mean(costs)

@@ -16,23 +16,18 @@ from dataclasses import replace
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 
-from swiftsage.agents.factory import agent_factory
-from swiftsage.config import register_schemas
-from swiftsage.data.prepare import prepare_data
-from swiftsage.env import EnvPool
+from common import make_agents, tiny_stack
+from swiftsage.config.run import RunConfig
+from swiftsage.env import open_pool
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.evaluate.runner import Evaluator, RunSummary
-from swiftsage.evaluate.session import select_episodes, settings_from
-from swiftsage.swift.training import train_swift
-
-CONF = Path(__file__).resolve().parents[1] / "conf"
+from swiftsage.evaluate.session import eval_settings, select_episodes
 
 
-def run(cfg, make_agent, policy, episodes, workers: int, wait: bool) -> RunSummary:
-    settings = replace(settings_from(cfg), batch_swift=wait)
-    with tempfile.TemporaryDirectory() as tmp, EnvPool(workers) as pool:
+def run(cfg: RunConfig, make_agent, policy, episodes, workers: int, wait: bool) -> RunSummary:
+    settings = replace(eval_settings(cfg.eval, cfg.env, cfg.agent, policy), batch_swift=wait)
+    with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env, workers=workers) as pool:
         warm = Evaluator(pool, make_agent, agent_name="warm", config_hash="w",
                          episode_log=EpisodeLog(Path(tmp) / "warm.jsonl"), settings=settings,
                          policy=policy, progress=False)  # fmt: skip
@@ -49,20 +44,13 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=30)
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVMs need the other core
-    register_schemas()
-    overrides = [
-        "agent=swift_only", "data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none",
-        "eval=smoke", "eval.tasks=[4-2,7-1,6-2]", f"eval.step_limit={args.steps}",
-        f"eval.variations_per_task={args.episodes_per_task}", "trainer.max_steps=100",
-        "progress=false",
-    ]  # fmt: skip
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=overrides)
-    prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
-    train_swift(cfg, Path(tempfile.mkdtemp()))
-    make_agent, policy = agent_factory(cfg)
-    with EnvPool(1) as pool:
-        episodes = select_episodes(pool, cfg)
+    cfg = tiny_stack(
+        "agent=swift_only", "eval=smoke", "eval.tasks=[4-2,7-1,6-2]",
+        f"eval.step_limit={args.steps}", f"eval.variations_per_task={args.episodes_per_task}",
+    )  # fmt: skip
+    make_agent, policy = make_agents(cfg)
+    with open_pool(cfg.env, workers=1) as pool:
+        episodes = select_episodes(pool, cfg.eval)
     print(f"{len(episodes)} swift_only episodes of up to {args.steps} steps (t5_tiny, CPU)\n")
 
     results = {}

@@ -30,7 +30,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
-from swiftsage.config.schema import ExplorerConfig
+from common import compose_run
 from swiftsage.evaluate.explorer import write_explorer
 from swiftsage.evaluate.explorer.data import episode_detail, pack, unpack
 from swiftsage.evaluate.explorer.headless import headless_page
@@ -135,7 +135,7 @@ def main() -> None:
         folder = synthesise(args.runs, Path(tmp), args.episodes, args.steps)
         compare = sorted(Path(tmp).glob("oracle/*"))
         start = time.perf_counter()
-        page = write_explorer(folder, OmegaConf.structured(ExplorerConfig), compare)
+        page = write_explorer(folder, compose_run().explorer, compare)
         written = time.perf_counter() - start
         raw = (folder / "episodes.jsonl").stat().st_size
         print(

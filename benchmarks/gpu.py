@@ -18,7 +18,6 @@ import argparse
 import os
 import tempfile
 import time
-from pathlib import Path
 from typing import Any
 
 import torch
@@ -26,8 +25,7 @@ from datasets import load_from_disk
 from hydra.utils import instantiate
 from lightning import Callback, Trainer, seed_everything
 
-from swiftsage.data.prepare import prepare_data
-from swiftsage.swift.artifact import prepared_dir
+from common import prepare_run
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.datamodule import SwiftDataModule
 from swiftsage.swift.module import SwiftModule
@@ -83,10 +81,10 @@ def main() -> None:
     trainer_name = "gpu" if args.device == "cuda" else "cpu"
     cfg = compose(artifacts, "data.tasks=[4-2,7-1,6-2,1-1]", f"trainer={trainer_name}",
                   *SHAPES[args.shape])  # fmt: skip
-    prepare_data(cfg.data, cfg.env, Path(artifacts), progress=False)
+    prepare_run(cfg)
 
     seed_everything(0, verbose=False)
-    data_dir = prepared_dir(cfg)
+    data_dir = cfg.dataset
     model, tokenizer = instantiate(cfg.model.backbone).load(data_dir)
     parameters = sum(p.numel() for p in model.parameters())
     datamodule = SwiftDataModule(
@@ -97,8 +95,8 @@ def main() -> None:
     module = SwiftModule(model, instantiate(cfg.model.optimizer))
     timer = StepTimer()
     trainer = Trainer(
-        accelerator=cfg.trainer.accelerator, devices=1,
-        precision=supported_precision(cfg.trainer.precision),
+        accelerator=cfg.trainer["accelerator"], devices=1,
+        precision=supported_precision(cfg.trainer["precision"]),
         max_steps=args.steps, logger=False, enable_checkpointing=False,
         enable_progress_bar=False, enable_model_summary=False, limit_val_batches=0,
         callbacks=[timer],

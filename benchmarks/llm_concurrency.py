@@ -19,7 +19,6 @@ Uses the tiny offline setup (data=tiny, model=t5_tiny; prepared and trained if m
 from __future__ import annotations
 
 import argparse
-import sys
 import tempfile
 import time
 import zlib
@@ -28,22 +27,15 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path[:0] = [str(ROOT), str(ROOT / "tests")]
+from common import TINY, compose_run, make_agents, tiny_stack
+from llm_server import Reply, ScriptedLLMServer
+from swiftsage.config.run import RunConfig
+from swiftsage.env import EnvConfig, open_pool
+from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.runner import Evaluator
+from swiftsage.evaluate.session import eval_settings, select_episodes
 
-from llm_server import Reply, ScriptedLLMServer  # noqa: E402 (tests/llm_server.py)
-from swiftsage.agents.factory import agent_factory  # noqa: E402
-from swiftsage.config import register_schemas  # noqa: E402
-from swiftsage.data.prepare import prepare_data  # noqa: E402
-from swiftsage.env import EnvPool  # noqa: E402
-from swiftsage.evaluate.records import EpisodeLog  # noqa: E402
-from swiftsage.evaluate.runner import Evaluator  # noqa: E402
-from swiftsage.evaluate.session import select_episodes, settings_from  # noqa: E402
-from swiftsage.swift.training import train_swift  # noqa: E402
-
-CONF = ROOT / "conf"
 TASKS = "[4-2,7-1]"  # tasks of data=tiny: ReAct has demonstrations for them
 PAPER_EPISODES = 270
 # actions that never end an episode, so every episode runs to the step limit
@@ -75,21 +67,16 @@ class Run:
     steps: int
 
 
-def compose_run(base: list[str], agent: str, server: ScriptedLLMServer):
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose("config", overrides=[*base, f"agent={agent}",
-                                            f"llm.api_base={server.base_url}"])  # fmt: skip
-
-
-def play(cfg, parts, pool: EnvPool, episodes, server: ScriptedLLMServer, latency: float,
+def play(cfg: RunConfig, parts, pool, episodes, server: ScriptedLLMServer, latency: float,
          tmp: Path) -> Run:  # fmt: skip
     """One evaluation of ``episodes`` in ``pool`` (a fresh records file each time)."""
     make_agent, policy = parts
     server.responder = answer(latency)
     calls = server.count
     log = EpisodeLog(tmp / f"{time.monotonic_ns()}.jsonl")
+    settings = eval_settings(cfg.eval, cfg.env, cfg.agent, policy)
     evaluator = Evaluator(pool, make_agent, agent_name=cfg.agent.name, config_hash="bench",
-                          episode_log=log, settings=settings_from(cfg, policy), policy=policy,
+                          episode_log=log, settings=settings, policy=policy,
                           progress=False)  # fmt: skip
     summary = evaluator.run(episodes)
     if summary.errors or summary.finished != len(episodes):
@@ -105,11 +92,11 @@ def concurrency(base: list[str], args: argparse.Namespace) -> None:
     print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for agent in args.agents:
         with ScriptedLLMServer() as server, tempfile.TemporaryDirectory() as tmp:
-            cfg = compose_run(base, agent, server)
-            parts = agent_factory(cfg)
+            cfg = compose_run(*base, f"agent={agent}", f"llm.api_base={server.base_url}")
+            parts = make_agents(cfg)
             for in_flight in args.in_flight:
-                with EnvPool(1, worlds_per_jvm=in_flight) as pool:
-                    episodes = select_episodes(pool, cfg)
+                with open_pool(cfg.env, workers=1, worlds_per_jvm=in_flight) as pool:
+                    episodes = select_episodes(pool, cfg.eval)
                     play(cfg, parts, pool, episodes, server, 0.0, Path(tmp))  # JIT warm-up
                     quick = play(cfg, parts, pool, episodes, server, 0.0, Path(tmp))
                     slow = play(cfg, parts, pool, episodes, server, args.latency, Path(tmp))
@@ -130,16 +117,16 @@ def _report(agent: str, in_flight: int, quick: Run, slow: Run, args: argparse.Na
           f"{hours:.1f} h |", flush=True)  # fmt: skip
 
 
-def _rss_of_jvm(worlds: int, steps: int) -> float:
+def _rss_of_jvm(env: EnvConfig, worlds: int, steps: int) -> float:
     """MiB resident in one JVM hosting ``worlds`` worlds after ``steps`` random steps each."""
     import random
 
     import psutil
 
-    from swiftsage.env import ScienceWorldSession
+    from swiftsage.env import ScienceWorldSession, jvm_options
     from swiftsage.tasks import get_task
 
-    host = ScienceWorldSession()
+    host = ScienceWorldSession(jvm_options(env))
     sessions = [host, *(ScienceWorldSession(host=host) for _ in range(worlds - 1))]
     tasks = ("5-1", "1-1", "4-4", "6-1", "2-3", "8-1", "9-1", "10-1")
     rng = random.Random(0)
@@ -155,11 +142,12 @@ def _rss_of_jvm(worlds: int, steps: int) -> float:
             session.close()
 
 
-def memory(args: argparse.Namespace) -> None:
-    print(f"\nJVM memory (-Xmx1g) after {args.memory_steps} random steps in every world:")
+def memory(env: EnvConfig, args: argparse.Namespace) -> None:
+    print(f"\nJVM memory ({' '.join(env.java_opts[:1])}) after {args.memory_steps} random steps "
+          "in every world:")  # fmt: skip
     base = None
     for worlds in (1, 4, 8):
-        rss = _rss_of_jvm(worlds, args.memory_steps)
+        rss = _rss_of_jvm(env, worlds, args.memory_steps)
         base = base or rss
         extra = f", {(rss - base) / (worlds - 1):.0f} MiB per extra world" if worlds > 1 else ""
         print(f"  {worlds} world(s): {rss:.0f} MiB resident{extra}")
@@ -169,9 +157,7 @@ def local_model() -> None:
     """Wall time of 4 calls to the in-process SmolLM2, one by one and all at once."""
     from swiftsage.llm import LLM
 
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=["llm=smollm2_local", "llm.cache=false",
-                                           "llm.max_tokens=24"])  # fmt: skip
+    cfg = compose_run("llm=smollm2_local", "llm.cache=false", "llm.max_tokens=24")
     llm = LLM.from_config(cfg.llm)
     prompts = [[{"role": "user", "content": f"Name a room of a house ({i})."}] for i in range(4)]
     llm.complete(prompts[0])  # loads the model
@@ -202,21 +188,16 @@ def main() -> None:
     parser.add_argument("--no-memory", action="store_true")
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVM needs the other core
-    register_schemas()
-    base = [
-        "recipe=evaluate", "data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none",
-        "trainer.max_steps=100", "eval=smoke", f"eval.tasks={TASKS}",
+    settings = [
+        "recipe=evaluate", "eval=smoke", f"eval.tasks={TASKS}",
         f"eval.variations_per_task={args.episodes_per_task}", f"eval.step_limit={args.steps}",
         "eval.plot=false", "llm=vllm", "llm.timeout_s=600", "llm.model=openai/scripted",
-        "llm.cache=false", "llm.retry.max_retries=0", "progress=false",
+        "llm.cache=false", "llm.retry.max_retries=0",
     ]  # fmt: skip
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        cfg = compose("config", overrides=[*base, "agent=swiftsage"])
-    prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
-    train_swift(cfg, Path(tempfile.mkdtemp()))
-    concurrency(base, args)
+    tiny = tiny_stack(*settings, "agent=swiftsage")
+    concurrency([*TINY, *settings], args)
     if not args.no_memory:
-        memory(args)
+        memory(tiny.env, args)
     if args.local_model:
         local_model()
 

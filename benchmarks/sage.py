@@ -26,30 +26,20 @@ import tempfile
 import time
 from pathlib import Path
 
-from hydra import compose, initialize_config_dir
-from omegaconf import DictConfig
-
-from swiftsage.config import register_schemas
+from common import compose_run
 from swiftsage.data.collect import GoldJob, replay_gold
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
-from swiftsage.env import ScienceWorldSession
+from swiftsage.env import ScienceWorldSession, jvm_options
 from swiftsage.jsonl import read_lines
 from swiftsage.llm import LLM
 from swiftsage.llm.backend import load_litellm
 from swiftsage.sage import Sage, SageState, build_memory
 from swiftsage.tasks import get_task
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
 TASKS = ("1-1", "2-1", "4-2", "6-2")
 STATE_AT = 0.4
 PAPER_TPA = 757.07
 MIN_REPLAY_S = 1.0
-
-
-def load_config(*overrides: str) -> DictConfig:
-    register_schemas()
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return compose("config", overrides=list(overrides))
 
 
 def record(root: Path, tasks: list[str]) -> TrajectoryStore:
@@ -62,7 +52,7 @@ def record(root: Path, tasks: list[str]) -> TrajectoryStore:
     ]
     if missing:
         print(f"recording gold replays of {missing} under {root} (once)")
-        with ScienceWorldSession() as session:
+        with ScienceWorldSession(jvm_options(compose_run().env)) as session:
             for task_id in missing:
                 session.load(get_task(task_id), 0)
                 wanted = [("dev", session.split_variations("dev")[0])]
@@ -168,7 +158,7 @@ def main() -> None:
     artifacts = Path(args.artifacts)
     store = record(artifacts / "bench" / "sage", args.tasks)
     episode_states = states(store, args.tasks)
-    cfg = load_config(
+    cfg = compose_run(
         f"llm={args.llm}",
         f"paths.artifacts={artifacts}",
         f"llm.cache_dir={args.cache_dir or tempfile.mkdtemp(prefix='sage-bench-cache-')}",

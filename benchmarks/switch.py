@@ -19,28 +19,19 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import tempfile
 from collections import Counter
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 
-from swiftsage.agents.factory import agent_factory
-from swiftsage.config import register_schemas
-from swiftsage.data.prepare import prepare_data
-from swiftsage.env import EnvPool
+from common import make_agents, tiny_stack
+from llm_server import Reply, ScriptedLLMServer
+from swiftsage.env import open_pool
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
 from swiftsage.evaluate.runner import Evaluator
-from swiftsage.evaluate.session import select_episodes, settings_from
-from swiftsage.swift.training import train_swift
+from swiftsage.evaluate.session import eval_settings, select_episodes
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT / "tests"))
-from llm_server import Reply, ScriptedLLMServer  # noqa: E402
-
-CONF = ROOT / "conf"
 PLAN = (
     "Answer 1: the objects the task names, in the rooms it names.\n"
     "Answer 3: find them, pick them up, focus on the one the task asks for.\n"
@@ -89,28 +80,23 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=40)
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVMs need the other core
-    register_schemas()
     results = {}
     with ScriptedLLMServer(respond) as server:
         for name, preset in PRESETS.items():
-            overrides = [
-                "agent=swiftsage", "data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none",
-                "eval=dev", f"eval.tasks=[{','.join(args.tasks)}]", f"eval.step_limit={args.steps}",
-                f"eval.variations_per_task={args.variations}", "trainer.max_steps=100",
+            cfg = tiny_stack(
+                "agent=swiftsage", "eval=dev", f"eval.tasks=[{','.join(args.tasks)}]",
+                f"eval.step_limit={args.steps}", f"eval.variations_per_task={args.variations}",
                 "llm=vllm", "llm.model=openai/scripted", f"llm.api_base={server.base_url}",
-                "llm.cache=false", "llm.retry.max_retries=0", "progress=false", *preset,
-            ]  # fmt: skip
-            with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-                cfg = compose("config", overrides=overrides)
-            prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
-            train_swift(cfg, Path(tempfile.mkdtemp()))
-            make_agent, policy = agent_factory(cfg)
-            with tempfile.TemporaryDirectory() as tmp, EnvPool(2) as pool:
-                episodes = select_episodes(pool, cfg)
+                "llm.cache=false", "llm.retry.max_retries=0", *preset,
+            )  # fmt: skip
+            make_agent, policy = make_agents(cfg)
+            settings = eval_settings(cfg.eval, cfg.env, cfg.agent)
+            with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env) as pool:
+                episodes = select_episodes(pool, cfg.eval)
                 log = EpisodeLog(Path(tmp) / "episodes.jsonl")
                 evaluator = Evaluator(
                     pool, make_agent, agent_name=name, config_hash=name, episode_log=log,
-                    settings=settings_from(cfg), policy=policy, progress=False,
+                    settings=settings, policy=policy, progress=False,
                 )  # fmt: skip
                 evaluator.run(episodes)
                 results[name] = figures(list(log))

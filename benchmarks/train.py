@@ -23,37 +23,25 @@ import os
 import resource
 import tempfile
 import time
-from pathlib import Path
 from typing import Any
 
 import torch
 from datasets import load_from_disk
-from hydra import compose as hydra_compose
-from hydra import initialize_config_dir
 from hydra.utils import instantiate
 from lightning import Callback, Trainer, seed_everything
-from omegaconf import DictConfig
 
-from swiftsage.config import register_schemas
-from swiftsage.data.prepare import prepare_data
-from swiftsage.swift.artifact import prepared_dir
+from common import compose_run, prepare_run
+from swiftsage.config.run import RunConfig
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.datamodule import SwiftDataModule
 from swiftsage.swift.module import SwiftModule
 from swiftsage.swift.policy import SwiftPolicy
 
-CONF = Path(__file__).resolve().parents[1] / "conf"
 
-
-def compose(artifacts: str, *overrides: str) -> DictConfig:
+def compose(artifacts: str, *overrides: str) -> RunConfig:
     """The benchmark's config, composed as ``run.py`` would."""
-    register_schemas()
     base = ["recipe=train", "data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none"]
-    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-        return hydra_compose(
-            "config",
-            overrides=[*base, f"paths.artifacts={artifacts}", "progress=false", *overrides],
-        )
+    return compose_run(*base, f"paths.artifacts={artifacts}", "progress=false", *overrides)
 
 
 class EpochTimer(Callback):
@@ -86,7 +74,7 @@ def train_run(
     cfg = compose(artifacts, *overrides)
     torch.set_num_threads(cfg.model.train.num_threads)
     seed_everything(0, verbose=False)
-    data_dir = prepared_dir(cfg)
+    data_dir = cfg.dataset
     model, tokenizer = instantiate(cfg.model.backbone).load(data_dir)
     datamodule = SwiftDataModule(
         data_dir,
@@ -188,7 +176,7 @@ def main() -> None:
 
     cfg = compose(artifacts, *overrides)
     start = time.perf_counter()
-    prepared = prepare_data(cfg.data, cfg.env, Path(artifacts), progress=False)
+    prepared = prepare_run(cfg)
     sizes = {split: len(rows) for split, rows in prepared.dataset.items()}
     print(f"data=tiny, tasks {args.tasks}: {sizes} examples ({time.perf_counter() - start:.0f} s)")
 

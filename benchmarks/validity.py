@@ -29,7 +29,8 @@ import time
 from collections import Counter
 from dataclasses import dataclass, field
 
-from swiftsage.env import EnvPool, ScienceWorldSession
+from common import compose_run
+from swiftsage.env import ScienceWorldSession, open_pool
 from swiftsage.env.validity import ParserTable, simulator_text
 from swiftsage.tasks import TASK_IDS, get_task
 
@@ -240,7 +241,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--variations", type=int, default=10, help="test variations per task")
     parser.add_argument("--tasks", nargs="*", default=list(TASK_IDS))
-    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--workers", type=int, help="simulator workers (env.num_workers)")
     parser.add_argument(
         "--listed-per-state",
         type=int,
@@ -259,7 +260,7 @@ def main() -> None:
 
     start = time.perf_counter()
     results = []
-    with EnvPool(args.workers) as pool:
+    with open_pool(compose_run().env, workers=args.workers, worlds_per_jvm=1) as pool:
         lookups = [(t, (t, args.variations)) for t in args.tasks]
         variations = {r.key: r.value for r in pool.map_unordered(test_variations, lookups)}
         jobs = [

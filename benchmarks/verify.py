@@ -16,26 +16,17 @@ from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import tempfile
 from pathlib import Path
 
 import torch
-from hydra import compose, initialize_config_dir
 
+from common import TINY, compose_config, tiny_stack
+from llm_server import Reply, ScriptedLLMServer
+from recipes.bundle import bundle_run
 from recipes.evaluate import evaluate
-from swiftsage.config import register_schemas
-from swiftsage.data.prepare import prepare_data
-from swiftsage.evaluate.bundle import write_bundle
+from recipes.verify import replay_bundle
 from swiftsage.evaluate.records import finished_by_key, run_records
-from swiftsage.evaluate.verify import verify_bundle
-from swiftsage.swift.training import train_swift
-
-ROOT = Path(__file__).resolve().parents[1]
-CONF = ROOT / "conf"
-sys.path.insert(0, str(ROOT / "tests"))  # the scripted LLM server of the tests
-
-from llm_server import Reply, ScriptedLLMServer  # noqa: E402
 
 
 def _answer(body: dict) -> Reply:
@@ -50,18 +41,15 @@ def make_runs(root: Path, variations: int, steps: int) -> list[Path]:
     folders = []
     with ScriptedLLMServer(_answer) as server:
         common = [
-            "data=tiny", "model=t5_tiny", "trainer=cpu", "trainer.max_steps=100",
-            "logger=none", "eval=smoke", "eval.tasks=[4-2,7-1]", "env.num_workers=1",
-            "progress=false", f"paths.outputs={root / 'outputs'}", "recipe=evaluate",
+            "eval=smoke", "eval.tasks=[4-2,7-1]", "env.num_workers=1",
+            f"paths.outputs={root / 'outputs'}", "recipe=evaluate",
             f"eval.variations_per_task={variations}", f"eval.step_limit={steps}",
             "env.start_timeout_s=600", "llm=vllm", "llm.model=openai/scripted",
             f"llm.api_base={server.base_url}", f"llm.cache_dir={root / 'llm_cache'}",
         ]  # fmt: skip
         for agent in ("swift_only", "swiftsage"):
-            with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-                cfg = compose("config", overrides=[*common, f"agent={agent}"])
-            prepare_data(cfg.data, cfg.env, Path(cfg.paths.artifacts), progress=False)
-            train_swift(cfg, Path(tempfile.mkdtemp()))
+            tiny_stack(*common, f"agent={agent}")
+            cfg = compose_config(*TINY, *common, f"agent={agent}")
             folders.append(evaluate(cfg, root / "hydra" / agent).folder)
     return folders
 
@@ -69,8 +57,8 @@ def make_runs(root: Path, variations: int, steps: int) -> list[Path]:
 def measure(folder: Path, work: Path) -> None:
     records = list(finished_by_key(run_records(folder)).values())
     bundle = work / f"{folder.parent.name}-{folder.name}.tar.gz"
-    write_bundle(folder, bundle)
-    report = verify_bundle(bundle, work / f"replay-{folder.name}", num_workers=1)
+    bundle_run(folder, bundle)
+    report = replay_bundle(bundle, work / f"replay-{folder.name}", workers=1)
     made = statistics.mean(r.seconds for r in records)
     again = report.episode_seconds
     print(
@@ -90,7 +78,6 @@ def main() -> None:
     parser.add_argument("--root", type=Path, default=Path("artifacts/bench/verify"))
     args = parser.parse_args()
     torch.set_num_threads(1)  # the JVM needs the other core
-    register_schemas()
     folders = args.run or make_runs(args.root.resolve(), args.variations, args.steps)
     with tempfile.TemporaryDirectory() as tmp:
         for folder in folders:
