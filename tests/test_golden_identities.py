@@ -16,10 +16,9 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig
 
 from recipes.evaluate import run_identity
-from swiftsage.data.prepare import trajectory_store_dir
-from swiftsage.evaluate.session import run_folder
+from swiftsage.config.paths import run_folder, swift_key
+from swiftsage.config.run import RunConfig
 from swiftsage.hashing import config_hash
-from swiftsage.swift.artifact import prepared_dir, swift_dir, swift_key
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
 GOLDEN = Path(__file__).parent / "golden" / "identities.json"
@@ -47,18 +46,17 @@ def sweep_jobs(cfg: DictConfig) -> list[list[str]]:
 def keys_of(cfg: DictConfig) -> dict[str, Any]:
     """The run identity, its folder, and the artifact keys the run reads."""
     identity = run_identity(cfg)
-    folder, digest = run_folder(cfg, identity)
+    run = RunConfig.of(cfg)
+    folder, digest = run_folder(run.outputs, run.agent.name, identity)
     assert digest == config_hash(identity)
     keys: dict[str, Any] = {"run_folder": str(folder), "identity": identity}
     uses_data = cfg.agent.uses_swift or "demos" in cfg.agent.get("parts", [])
     if uses_data:
-        keys["data_folder"] = str(prepared_dir(cfg))
-        keys["trajectories_folder"] = str(
-            trajectory_store_dir(Path(cfg.paths.artifacts), cfg.data, cfg.env)
-        )
+        keys["data_folder"] = str(run.dataset)
+        keys["trajectories_folder"] = str(run.trajectories)
     if cfg.agent.uses_swift:
-        keys["swift_folder"] = str(swift_dir(cfg))
-        keys["swift_key"] = swift_key(cfg)
+        keys["swift_folder"] = str(run.swift)
+        keys["swift_key"] = swift_key(run.model, run.trainer, run.dataset)
     return keys
 
 

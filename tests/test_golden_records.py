@@ -16,7 +16,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from llm_server import Reply
 from recipes.evaluate import evaluate, run_identity
-from swiftsage.data.prepare import trajectory_store_dir
+from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.provenance import current_versions, provenance_line
 from swiftsage.hashing import config_hash
 
@@ -153,7 +153,7 @@ def test_records_and_results_match_the_golden_run(case, request, compose_cfg, tm
         ]  # fmt: skip
     cfg = compose_cfg(*artifacts, *EPISODE, *overrides, *extra, f"paths.outputs={tmp_path}/out")
     if not uses_swift and cfg.agent.uses_llm:  # the baselines' demos, from tests/data
-        shutil.copytree(TRAJECTORIES, trajectory_store_dir(tmp_path / "art", cfg.data, cfg.env))
+        shutil.copytree(TRAJECTORIES, RunConfig.of(cfg).trajectories)
     run = evaluate(cfg, tmp_path / "hydra")
     assert run.summary.errors == 0 and run.summary.finished == 1
     digest = run.folder.name
