@@ -78,7 +78,7 @@ class EvalJob:
 def step_limit_of(protocol: EvalConfig, agent: AgentConfig) -> int:
     """The step limit the run's episodes get: the agent's own if set, else ``eval``'s."""
     limit = protocol.step_limit if agent.step_limit is None else agent.step_limit
-    if not isinstance(limit, int) or limit < 1:
+    if limit < 1:
         raise ConfigError(f"agent.step_limit must be an integer ≥ 1 or null, got {limit!r}")
     return limit
 
@@ -115,7 +115,8 @@ def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]
     listed = protocol.episodes
     tasks = resolve_tasks(list(listed) if listed else protocol.tasks)
     jobs = [(t.task_id, t.task_id) for t in tasks]
-    splits = {r.key: r.value for r in pool.map_unordered(describe_task, jobs) if r.ok}
+    found = pool.map_unordered(describe_task, jobs)
+    splits = {r.key: r.value for r in found if r.ok and r.value is not None}
     if not listed:
         limit = protocol.variations_per_task
         return [(t.task_id, v) for t in tasks for v in splits[t.task_id][split][:limit]]
