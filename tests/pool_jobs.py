@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import time
 from pathlib import Path
 
@@ -44,5 +45,18 @@ def raise_bug(session: ScienceWorldSession, _: object) -> None:
     raise ZeroDivisionError("a bug in the job")
 
 
-def sleep(session: ScienceWorldSession, seconds: float) -> None:
-    time.sleep(seconds)
+def report_then_sleep(session: ScienceWorldSession, folder: str) -> None:
+    """Write ``<worker pid>.pids`` ("worker-pid jvm-pid") into ``folder``, then sleep for
+    good: the job is running, and stays so until the worker is stopped."""
+    pids = f"{os.getpid()} {session._gateway.java_process.pid}"
+    ready = Path(folder) / f"{os.getpid()}.pids"
+    ready.with_suffix(".tmp").write_text(pids)
+    ready.with_suffix(".tmp").rename(ready)  # whole, or not there
+    time.sleep(3600)
+
+
+def report_then_sleep_deaf_to_sigterm(session: ScienceWorldSession, folder: str) -> None:
+    """:func:`report_then_sleep` in a worker that SIGTERM cannot stop (as one stuck in a
+    C call that never returns to the interpreter)."""
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)
+    report_then_sleep(session, folder)

@@ -1,11 +1,12 @@
 """The worker pool with real JVMs: parallelism, crash recovery, clean shutdown."""
 
+import contextlib
 import os
 import signal
 import subprocess
 import sys
-import textwrap
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import psutil
@@ -14,10 +15,13 @@ import pytest
 import pool_jobs
 from swiftsage.env import EnvPool
 
+pytestmark = pytest.mark.integration
 
-def _gone(pid: int) -> bool:
+
+def _ended(process: psutil.Process) -> bool:
+    """Whether ``process`` exited (a zombie has: only its exit status is left)."""
     try:
-        return psutil.Process(pid).status() == psutil.STATUS_ZOMBIE
+        return not process.is_running() or process.status() == psutil.STATUS_ZOMBIE
     except psutil.NoSuchProcess:
         return True
 
@@ -64,38 +68,133 @@ def test_a_bug_in_a_job_is_reported_with_its_traceback(pool):
 
 def test_close_stops_every_jvm():
     with EnvPool(2) as pool:
-        pids = [
-            r.value for r in pool.map_unordered(pool_jobs.jvm_pid, [(i, None) for i in range(4)])
-        ]
-    time.sleep(0.5)
-    assert all(_gone(worker) and _gone(jvm) for worker, jvm in pids)
+        results = pool.map_unordered(pool_jobs.jvm_pid, [(i, None) for i in range(4)])
+        pids = {pid for result in results for pid in result.value}
+        processes = [psutil.Process(pid) for pid in pids]  # while they run: pids get reused
+    assert len(pids) == 4  # two workers, two JVMs
+    _wait_for(lambda: all(_ended(p) for p in processes), 30, "every worker and JVM gone")
 
 
-def test_ctrl_c_closes_every_jvm(tmp_path):
-    script = textwrap.dedent(
-        """
-        import sys
-        sys.path.insert(0, {tests!r})
-        import pool_jobs
-        from swiftsage.env import EnvPool
-        if __name__ == "__main__":
-            with EnvPool(2) as pool:
-                jobs = [(0, None), (1, None)]
-                pids = [r.value for r in pool.map_unordered(pool_jobs.jvm_pid, jobs)]
-                print(" ".join(str(p) for pair in pids for p in pair), flush=True)
-                list(pool.map_unordered(pool_jobs.sleep, [(0, 60.0), (1, 60.0)]))
-        """
-    ).format(tests=str(Path(pool_jobs.__file__).parent))
-    (tmp_path / "script.py").write_text(script)
-    proc = subprocess.Popen(
-        [sys.executable, str(tmp_path / "script.py")],
-        stdout=subprocess.PIPE,
-        text=True,
-        start_new_session=True,
-    )
-    pids = [int(p) for p in proc.stdout.readline().split()]
-    assert len(pids) == 4
-    os.killpg(proc.pid, signal.SIGINT)  # as a terminal's Ctrl-C: the whole process group
-    proc.wait(timeout=30)
-    time.sleep(0.5)
-    assert all(_gone(pid) for pid in pids)
+# -- Ctrl-C: a pool in a child process, as a terminal's Ctrl-C reaches it (SIGINT to its
+# whole process group). The waits end on events, with deadlines far above their usual times.
+
+RUN = """
+import sys
+sys.path.insert(0, {tests!r})
+import pool_jobs
+from swiftsage.env import EnvPool
+if __name__ == "__main__":
+    with EnvPool(2) as pool:
+        list(pool.map_unordered(pool_jobs.{job}, [(0, {folder!r}), (1, {folder!r})]))
+"""
+MARK = "SWIFTSAGE_POOL_TEST_RUN"  # in the environment of the run and all it starts
+
+
+class Run:
+    """``RUN`` in its own session: its jobs report ``<worker pid>.pids`` in ``folder``
+    once running, then sleep for an hour."""
+
+    def __init__(self, tmp_path: Path, job: str) -> None:
+        self.folder = tmp_path / "running"
+        self.folder.mkdir()
+        script = tmp_path / "run.py"
+        tests = str(Path(pool_jobs.__file__).parent)
+        script.write_text(RUN.format(tests=tests, job=job, folder=str(self.folder)))
+        self.marker = f"{os.getpid()}-{tmp_path.name}"
+        self.stderr = tmp_path / "stderr.txt"
+        with self.stderr.open("w") as stderr:
+            self.proc = subprocess.Popen(
+                [sys.executable, str(script)], env={**os.environ, MARK: self.marker},
+                stderr=stderr, start_new_session=True,
+            )  # fmt: skip
+
+    def reported(self) -> list[Path]:
+        return list(self.folder.glob("*.pids"))
+
+    def ctrl_c(self) -> None:
+        os.killpg(self.proc.pid, signal.SIGINT)
+
+    def processes(self, name: str | None = None) -> list[int]:
+        """The run's live processes (named ``name``): the run itself, its workers, their
+        JVMs and multiprocessing's resource tracker, found by the marker they inherit, so
+        one that outlives the run is found too."""
+        found = []
+        for proc in psutil.process_iter(["name"]):
+            if name is not None and proc.info["name"] != name:
+                continue
+            with contextlib.suppress(psutil.NoSuchProcess, psutil.AccessDenied):
+                live = proc.status() != psutil.STATUS_ZOMBIE
+                if live and proc.environ().get(MARK) == self.marker:
+                    found.append(proc.pid)
+        return found
+
+    def wait_for(self, condition: Callable[[], object], what: str, timeout: float = 300) -> None:
+        """Poll ``condition`` until it holds; fail if the run exits first."""
+        _wait_for(condition, timeout, what, run=self)
+
+    def exited_by_ctrl_c(self, timeout: float = 120) -> None:
+        """The run ends within ``timeout``, by its KeyboardInterrupt (its jobs never end)."""
+        try:
+            self.proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            pytest.fail(f"the run still runs {timeout:.0f} s after Ctrl-C:\n{self.errors()}")
+        assert self.proc.returncode == -signal.SIGINT, self.errors()
+
+    def errors(self) -> str:
+        return self.stderr.read_text()[-4000:]
+
+    def kill(self) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(self.proc.pid, signal.SIGKILL)
+        self.proc.wait()
+
+
+@pytest.fixture
+def start_run(tmp_path):
+    """``start_run(job)`` starts a :class:`Run`; whatever the test's outcome, it is killed
+    (its JVMs exit when their workers do)."""
+    runs: list[Run] = []
+
+    def start(job: str) -> Run:
+        runs.append(Run(tmp_path, job))
+        return runs[-1]
+
+    yield start
+    for run in runs:
+        run.kill()
+
+
+@pytest.mark.parametrize("job", ["report_then_sleep", "report_then_sleep_deaf_to_sigterm"])
+def test_ctrl_c_closes_every_jvm(start_run, job):
+    run = start_run(job)
+    run.wait_for(lambda: len(run.reported()) == 2, "both jobs running")
+    pids = {int(pid) for ready in run.reported() for pid in ready.read_text().split()}
+    assert len(pids) == 4  # two workers, two JVMs
+    processes = [psutil.Process(pid) for pid in pids]  # while they run: pids get reused
+    run.ctrl_c()
+    run.exited_by_ctrl_c()
+    _wait_for(
+        lambda: all(_ended(p) for p in processes) and run.processes() == [],
+        60, "every worker and JVM gone",
+    )  # fmt: skip
+
+
+def test_ctrl_c_while_the_jvms_start_closes_them(start_run):
+    run = start_run("report_then_sleep")
+    run.wait_for(lambda: run.processes("java"), "a JVM launched")  # it takes seconds to start
+    run.ctrl_c()
+    run.exited_by_ctrl_c()
+    _wait_for(lambda: run.processes() == [], 60, "every worker and JVM gone")
+
+
+def _wait_for(
+    condition: Callable[[], object], timeout: float, what: str, run: Run | None = None
+) -> None:
+    """Poll ``condition`` until it holds; fail after ``timeout`` s, or when ``run`` exits."""
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if run is not None and run.proc.poll() is not None:
+            pytest.fail(f"the run exited ({run.proc.returncode}) before: {what}\n{run.errors()}")
+        if time.monotonic() > deadline:
+            pytest.fail(f"not within {timeout:.0f} s: {what}")
+        time.sleep(0.1)

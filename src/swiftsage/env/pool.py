@@ -5,8 +5,9 @@ one world (``worlds_per_jvm`` slots per worker); the worlds of a worker take tur
 call at a time, in the order the calls were submitted. A worker whose JVM dies
 restarts it and the job is retried; a worker process that dies (killed, crashed) is
 replaced and its job retried; after ``max_attempts`` a job is reported as failed. Every
-JVM is closed when the pool closes, on Ctrl-C too (workers ignore SIGINT and shut down on
-the parent's word).
+JVM is closed when the pool closes, on Ctrl-C too: workers ignore SIGINT and stop on the
+parent's word; one still busy is terminated (it closes its JVM on SIGTERM), and killed if
+it does not exit (its JVM then exits when its standard input closes).
 """
 
 from __future__ import annotations
@@ -16,9 +17,10 @@ import logging
 import multiprocessing as mp
 import signal
 import sys
+import time
 import traceback
 from collections import deque
-from collections.abc import Callable, Hashable, Iterable, Iterator
+from collections.abc import Callable, Hashable, Iterable, Iterator, Sequence
 from dataclasses import dataclass
 from multiprocessing.connection import Connection, wait
 from typing import Any, Generic, TypeVar
@@ -129,14 +131,37 @@ class _Worker:
         if status != "ready":
             raise SimulatorError(detail)
 
-    def stop(self, timeout: float = 10.0) -> None:
+    def ask_to_stop(self) -> None:
+        """Tell the process to stop after its current job (a no-op once its pipe is shut)."""
         with contextlib.suppress(OSError):
             self.conn.send(None)
-        self.process.join(timeout)
-        if self.process.is_alive():
-            self.process.terminate()
-            self.process.join(timeout)
-        self.conn.close()
+
+
+def _stop_workers(workers: Sequence[_Worker], grace: float) -> None:
+    """Stop ``workers`` together: ask each to stop, then terminate (SIGTERM) those still
+    running after ``grace`` seconds, then kill (SIGKILL) those still running ``grace``
+    seconds later. Stopping all at once bounds the wait by ``3 * grace`` whatever their
+    number, and the kill leaves no worker behind to block the interpreter's exit."""
+    for worker in workers:
+        worker.ask_to_stop()
+    _join(workers, grace)
+    for escalate in ("terminate", "kill"):
+        running = [worker for worker in workers if worker.process.is_alive()]
+        if not running:
+            break
+        log.debug("%s %d ScienceWorld worker(s) still running", escalate, len(running))
+        for worker in running:
+            getattr(worker.process, escalate)()
+        _join(running, grace)
+    for worker in workers:
+        worker.conn.close()
+
+
+def _join(workers: Sequence[_Worker], timeout: float) -> None:
+    """Wait for the processes of ``workers`` to exit, ``timeout`` seconds for all."""
+    deadline = time.monotonic() + timeout
+    for worker in workers:
+        worker.process.join(max(0.0, deadline - time.monotonic()))
 
 
 class EnvPool:
@@ -167,7 +192,8 @@ class EnvPool:
         self._ctx = mp.get_context("spawn")
         self._workers: list[_Worker] = []
         try:
-            self._workers = [self._spawn(i) for i in range(num_workers)]
+            for index in range(num_workers):  # one by one: close() reaches every started one
+                self._workers.append(self._spawn(index))
             for worker in self._workers:
                 worker.await_ready(start_timeout_s)
         except BaseException:
@@ -199,17 +225,16 @@ class EnvPool:
     def close(self) -> None:
         """Stop every worker and its JVM."""
         workers, self._workers = self._workers, []
-        for worker in workers:
-            worker.stop()
+        _stop_workers(workers, grace=10.0)
 
     def _replace(self, worker: _Worker) -> _Worker:
         index = self._workers.index(worker)
-        worker.stop(timeout=1.0)
+        _stop_workers([worker], grace=1.0)
         self.restarts += 1
         fresh = self._spawn(index)
-        fresh.await_ready(self.start_timeout_s)
         fresh.jobs, fresh.waiting = worker.jobs, worker.waiting  # the other worlds' turns
-        self._workers[index] = fresh
+        self._workers[index] = fresh  # before it is ready: close() stops it all the same
+        fresh.await_ready(self.start_timeout_s)
         return fresh
 
     def map_unordered(
@@ -226,12 +251,12 @@ class EnvPool:
         try:
             yield from self._run(fn, queue)
         finally:
-            for worker in self._workers:
-                if worker.jobs:  # the caller stopped early: drop the stale jobs
-                    worker.jobs.clear()
-                    worker.waiting.clear()
-                    worker.running, worker.abandoned = None, True
-                    worker.stop(timeout=1.0)
+            stale = [worker for worker in self._workers if worker.jobs]
+            for worker in stale:  # the caller stopped early (or Ctrl-C): drop their jobs
+                worker.jobs.clear()
+                worker.waiting.clear()
+                worker.running, worker.abandoned = None, True
+            _stop_workers(stale, grace=1.0)
 
     def _run(
         self, fn: JobFn[P, R], queue: deque[tuple[Hashable, P, int]]
