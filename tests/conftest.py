@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -13,6 +14,7 @@ from omegaconf import DictConfig
 from llm_server import ScriptedLLMServer
 from swiftsage.config import register_schemas
 from swiftsage.env import ScienceWorldSession
+from tiers import FastTierGuard, fast_test, mark_integration
 
 ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
@@ -29,14 +31,48 @@ TINY_SWIFT = (
     "model.train.val_every_n_steps=4", "progress=false",
 )  # fmt: skip
 
+_GUARD = FastTierGuard()
+
+
+@pytest.hookimpl(tryfirst=True)  # before `-m` selects by marker
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    mark_integration(items)
+
+
+# A fast-tier test may not launch a JVM or another Python process, in its fixtures
+# (whatever their scope) or its body: see tests/tiers.py.
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_setup(item: pytest.Item) -> Iterator[None]:
+    with _GUARD.watching(fast_test(item)):
+        return (yield)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_call(item: pytest.Item) -> Iterator[None]:
+    with _GUARD.watching(fast_test(item)):
+        return (yield)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_teardown(item: pytest.Item) -> Iterator[None]:
+    with _GUARD.watching(fast_test(item)):
+        return (yield)
+
 
 @pytest.fixture(scope="session")
 def compose_cfg() -> Callable[..., DictConfig]:
-    """Compose the project's config in-process, as ``run.py`` would."""
+    """Compose the project's config in-process, as ``run.py`` would.
+
+    Each distinct list of overrides is composed once per session (a composition costs
+    ~0.3 s of CPU, a copy ~10 ms); every call gets its own deep copy.
+    """
+    composed: dict[tuple[str, ...], DictConfig] = {}
 
     def _compose(*overrides: str) -> DictConfig:
-        with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
-            return compose("config", overrides=list(overrides))
+        if overrides not in composed:
+            with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+                composed[overrides] = compose("config", overrides=list(overrides))
+        return copy.deepcopy(composed[overrides])
 
     return _compose
 

@@ -162,6 +162,7 @@ def _evaluation(compose_cfg, llm_server, tmp_path, *overrides):
     return cfg
 
 
+@pytest.mark.integration
 def test_react_runs_one_trial_in_the_evaluator(compose_cfg, llm_server, tmp_path):
     llm_server.responder = lambda body: Reply("teleport to kitchn", prompt_tokens=2000)
     run = evaluate(_evaluation(compose_cfg, llm_server, tmp_path, "agent=react"), tmp_path / "h")
@@ -175,6 +176,7 @@ def test_react_runs_one_trial_in_the_evaluator(compose_cfg, llm_server, tmp_path
     assert row.tokens_per_action == pytest.approx(2005) and row.paper == 7.19
 
 
+@pytest.mark.integration
 def test_reflexion_reflects_after_a_failed_trial_and_keeps_the_best(
     compose_cfg, llm_server, tmp_path
 ):

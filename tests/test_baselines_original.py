@@ -279,6 +279,7 @@ def test_reflexion_stops_after_a_solved_trial(compose_cfg, llm):
 # -- the agent-level step limit through the evaluator -------------------------------------------
 
 
+@pytest.mark.integration
 def test_the_agent_step_limit_beats_eval_and_is_in_the_results(compose_cfg, llm_server, tmp_path):
     llm_server.responder = lambda body: Reply("look at bowl")
     cfg = compose_cfg(

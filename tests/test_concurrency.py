@@ -81,6 +81,7 @@ def serial(compose_cfg, tmp_path_factory):
     return run
 
 
+@pytest.mark.integration
 def test_four_worlds_on_one_jvm_overlap_four_calls_and_keep_each_episode(
     compose_cfg, llm_server, tmp_path, serial
 ):
@@ -94,6 +95,7 @@ def test_four_worlds_on_one_jvm_overlap_four_calls_and_keep_each_episode(
     assert steps_by_episode(run.folder) == steps_by_episode(serial.folder)
 
 
+@pytest.mark.integration
 def test_the_llms_max_in_flight_caps_the_episodes_calls(compose_cfg, llm_server, tmp_path, serial):
     llm_server.responder = answer
     llm_server.expect_overlap(2)
@@ -103,6 +105,7 @@ def test_the_llms_max_in_flight_caps_the_episodes_calls(compose_cfg, llm_server,
     assert steps_by_episode(run.folder) == steps_by_episode(serial.folder)
 
 
+@pytest.mark.integration
 def test_an_outage_with_calls_in_flight_records_retryable_errors_only(
     compose_cfg, llm_server, tmp_path, serial
 ):
@@ -127,6 +130,7 @@ def _start(overrides: list[str], **kwargs) -> subprocess.Popen:
                             **kwargs)  # fmt: skip
 
 
+@pytest.mark.integration
 def test_kill_during_many_calls_in_flight_then_resume_loses_and_repeats_nothing(
     compose_cfg, llm_server, tmp_path, serial
 ):
@@ -157,6 +161,7 @@ def random_overrides(out: Path, *extra: str) -> list[str]:
             "env.num_workers=1", "logger=none", f"paths.outputs={out}", *extra]  # fmt: skip
 
 
+@pytest.mark.integration
 def test_two_shard_processes_play_exactly_the_unsharded_runs_episodes(compose_cfg, tmp_path):
     whole = evaluate(compose_cfg(*random_overrides(tmp_path / "whole"), "progress=false"),
                      tmp_path / "h")  # fmt: skip
@@ -181,6 +186,7 @@ def test_two_shard_processes_play_exactly_the_unsharded_runs_episodes(compose_cf
     assert again.table == whole.table
 
 
+@pytest.mark.integration
 def test_a_shard_already_being_played_is_refused(compose_cfg, tmp_path):
     cfg = compose_cfg(*random_overrides(tmp_path), "eval.shard=1/2", "progress=false")
     first = evaluate(cfg, tmp_path / "h")  # the folder now exists

@@ -26,6 +26,7 @@ def oracle_run(compose_cfg, tmp_path_factory):
     return cfg, evaluate(cfg, out / "hydra")
 
 
+@pytest.mark.integration
 def test_the_oracle_scores_100_on_every_episode(oracle_run):
     _, run = oracle_run
     records = list(EpisodeLog(run.folder / "episodes.jsonl"))
@@ -37,6 +38,7 @@ def test_the_oracle_scores_100_on_every_episode(oracle_run):
     assert "| 4-2 | S | 2 | 100.00 |" in (run.folder / "results.md").read_text()
 
 
+@pytest.mark.integration
 def test_a_rerun_skips_finished_episodes(oracle_run):
     cfg, first = oracle_run
     again = evaluate(cfg, first.folder.parent / "again")
@@ -56,6 +58,7 @@ def _run(*overrides, **kwargs):
     )
 
 
+@pytest.mark.integration
 def test_resume_after_a_kill_gives_the_same_episodes(tmp_path):
     overrides = [
         "recipe=evaluate",
@@ -146,6 +149,7 @@ def test_go_to_becomes_teleport_when_only_that_is_valid():
     assert ground_go_to("open door", _view(("teleport to kitchen",))) == "open door"
 
 
+@pytest.mark.integration
 def test_wandb_runs_offline_and_never_sees_a_key(compose_cfg, tmp_path, monkeypatch):
     secret = "sk-test-0123456789abcdef"
     monkeypatch.setenv("OPENAI_API_KEY", secret)

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import pytest
+
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.swift_only import ground_buffered
 from swiftsage.env import EnvPool
@@ -35,6 +37,7 @@ class AmbiguousThenBroke(Scripted):
     actions = ("teleport to kitchen", "pick up substance")
 
 
+@pytest.mark.integration
 def test_ambiguity_answers_and_a_budget_stop_are_recorded(tmp_path):
     log = EpisodeLog(tmp_path / "episodes.jsonl")
     with EnvPool(1) as pool:

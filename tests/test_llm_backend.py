@@ -184,6 +184,7 @@ def test_custom_providers_serve_in_process():
     assert completion.usage.total_tokens == 5 and completion.usage.cost_usd is None
 
 
+@pytest.mark.integration  # a fresh interpreter
 def test_importing_the_packages_does_not_import_litellm():
     code = (
         "import sys, swiftsage.llm, swiftsage.sage, swiftsage.config\n"

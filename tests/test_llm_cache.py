@@ -52,6 +52,7 @@ def test_first_answer_stored_wins(tmp_path):
     assert cache.get("missing") is None and len(cache) == 1
 
 
+@pytest.mark.integration
 def test_concurrent_processes_share_one_cache(tmp_path):
     ctx = mp.get_context("spawn")
     start, results = ctx.Barrier(WORKERS), ctx.Queue()
@@ -74,6 +75,7 @@ def test_concurrent_processes_share_one_cache(tmp_path):
     assert len(ResponseCache(tmp_path)) == distinct
 
 
+@pytest.mark.integration
 def test_a_ledger_budget_is_shared_by_processes_and_survives_restarts(tmp_path):
     ledger = tmp_path / "spend.sqlite"
     with mp.get_context("spawn").Pool(3) as pool:

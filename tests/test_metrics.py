@@ -135,6 +135,7 @@ def test_the_eto_protocols_list_exactly_etos_episodes_and_step_limits(compose_cf
         settings_from(compose_cfg("++eval.step_limits={9-9: 15}"))
 
 
+@pytest.mark.integration
 def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_cfg):
     cfg = compose_cfg("eval=eto_test")
     with EnvPool(1) as pool:
@@ -186,6 +187,7 @@ def test_paired_comparison_by_hand():
     assert rows[2].startswith("| **Overall** | 3 | +5.00 |")
 
 
+@pytest.mark.integration
 def test_a_run_folder_never_mixes_simulator_versions(tmp_path):
     versions = record_provenance(tmp_path, has_records=False)
     assert versions == current_versions() and versions["java"] != "unknown"

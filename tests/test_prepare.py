@@ -17,6 +17,8 @@ from swiftsage.data.prepare import dataset_dir, trajectory_store_dir
 from swiftsage.data.selection import StepFilter
 from swiftsage.data.trajectories import TrajectoryStore
 
+pytestmark = pytest.mark.integration
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

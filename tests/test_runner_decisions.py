@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
+import pytest
+
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.env import EnvPool
 from swiftsage.evaluate.episode import EnvView
@@ -35,6 +37,7 @@ class LookTwiceThenStop:
         return Decision(candidates[0], "swift")
 
 
+@pytest.mark.integration
 def test_candidates_are_recorded_and_an_agent_can_end_its_episode(tmp_path):
     log = EpisodeLog(tmp_path / "episodes.jsonl")
     with EnvPool(1) as pool:

@@ -124,6 +124,7 @@ def test_missing_java_is_a_clear_error(monkeypatch):
         ScienceWorldSession()
 
 
+@pytest.mark.integration
 def test_bad_jvm_option_is_a_clear_error():
     with pytest.raises(SimulatorError, match="failed to start"):
         ScienceWorldSession(JvmOptions(java_opts=("-XX:NoSuchOption",)))
