@@ -79,7 +79,10 @@ def test_close_stops_every_jvm():
 # whole process group). The waits end on events, with deadlines far above their usual times.
 
 RUN = """
-import sys
+import signal, sys
+# Python's Ctrl-C handler, as in a terminal: this test's process may ignore SIGINT (a
+# background job of a non-interactive shell), and a child would inherit that
+signal.signal(signal.SIGINT, signal.default_int_handler)
 sys.path.insert(0, {tests!r})
 import pool_jobs
 from swiftsage.env import EnvPool
