@@ -54,7 +54,7 @@ class FastTierGuard:
     def __init__(self) -> None:
         self.test: str | None = None  # the fast-tier test running now
         self.violations: list[str] = []
-        sys.addaudithook(self._audit)  # hooks stay for the interpreter's life
+        sys.addaudithook(self._audit)
         start = multiprocessing.process.BaseProcess.start
 
         def guarded_start(process: multiprocessing.process.BaseProcess) -> None:
