@@ -6,6 +6,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
+import pytest
+
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.sage_buffer import ground_buffered
 from swiftsage.env import open_pool
@@ -36,6 +38,7 @@ class AmbiguousThenBroke(Scripted):
     actions = ("teleport to kitchen", "pick up substance")
 
 
+@pytest.mark.integration
 def test_ambiguity_answers_and_a_budget_stop_are_recorded(tmp_path, compose_run, env_config,
                                                           settings_of):  # fmt: skip
     log = EpisodeLog(tmp_path / "episodes.jsonl")

@@ -20,6 +20,8 @@ from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.provenance import current_versions, provenance_line
 from swiftsage.hashing import config_hash
 
+pytestmark = pytest.mark.integration  # real episodes on the simulator
+
 GOLDEN = Path(__file__).parent / "golden" / "records"
 UPDATE = os.environ.get("SWIFTSAGE_UPDATE_GOLDEN") == "1"
 TRAJECTORIES = Path(__file__).parent / "data" / "trajectories"

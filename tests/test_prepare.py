@@ -18,6 +18,8 @@ from swiftsage.data.formats import V4Formatter
 from swiftsage.data.selection import StepFilter
 from swiftsage.data.trajectories import TrajectoryStore
 
+pytestmark = pytest.mark.integration
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

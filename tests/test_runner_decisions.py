@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import replace
 
+import pytest
+
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
@@ -36,6 +38,7 @@ class LookTwiceThenStop:
         return Decision(candidates[0], "swift")
 
 
+@pytest.mark.integration
 def test_candidates_are_recorded_and_an_agent_can_end_its_episode(tmp_path, env_config,
                                                                   settings_of):  # fmt: skip
     log = EpisodeLog(tmp_path / "episodes.jsonl")

@@ -4,13 +4,18 @@ An exhausted budget, wherever it is raised, stops the run the same way."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import replace
+
+import pytest
 
 from swiftsage.agents.base import Decision, EpisodeInfo, Retry
-from swiftsage.env import EnvPool
+from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
-from swiftsage.evaluate.runner import EvalSettings, Evaluator
+from swiftsage.evaluate.runner import Evaluator
 from swiftsage.llm.errors import BudgetExceeded
+
+pytestmark = pytest.mark.integration  # a real pool of simulators
 
 TASK = "4-2"
 FAILS_IN = {0: "reset", 1: "observe", 2: "act", 3: "retry"}  # by variation
@@ -67,19 +72,22 @@ class BrokeInObserve:
         return Decision("look around", "scripted")
 
 
-def test_a_failure_in_any_phase_is_recorded_once_and_the_others_go_on(tmp_path):
+def test_a_failure_in_any_phase_is_recorded_once_and_the_others_go_on(
+    tmp_path, env_config, settings_of
+):
     path = tmp_path / "episodes.jsonl"
     seen: list[EpisodeRecord] = []
     episodes = [(TASK, v) for v in (*FAILS_IN, PLAYS, OUT_OF_RANGE)]
-    with EnvPool(2) as pool:
+    settings = replace(settings_of("eval.step_limit=10"), batch_swift=True)
+    with open_pool(env_config, workers=2, worlds_per_jvm=1) as pool:
         summary = Evaluator(
             pool, FailsByVariation, agent_name="failing", config_hash="h",
-            episode_log=EpisodeLog(path), settings=EvalSettings(step_limit=10),
+            episode_log=EpisodeLog(path), settings=settings,
             on_episode=seen.append, progress=False,
         ).run(episodes)  # fmt: skip
         stopped = Evaluator(
             pool, BrokeInObserve, agent_name="broke", config_hash="h",
-            episode_log=EpisodeLog(path), settings=EvalSettings(step_limit=10), progress=False,
+            episode_log=EpisodeLog(path), settings=settings, progress=False,
         ).run([(TASK, 0), (TASK, 1), (TASK, 2)])  # fmt: skip
     records = list(EpisodeLog(path))
     failing = {r.variation: r for r in records if r.agent == "failing"}

@@ -125,6 +125,7 @@ def test_missing_java_is_a_clear_error(monkeypatch, jvm):
         ScienceWorldSession(jvm)
 
 
+@pytest.mark.integration
 def test_bad_jvm_option_is_a_clear_error(jvm):
     with pytest.raises(SimulatorError, match="failed to start"):
         ScienceWorldSession(replace(jvm, java_opts=("-XX:NoSuchOption",)))
