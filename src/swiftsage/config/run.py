@@ -25,6 +25,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
 from swiftsage.llm.config import LLMConfig
 from swiftsage.llm.credentials import redact_secrets
+from swiftsage.mappings import to_dict
 from swiftsage.sage.config import PromptConfig
 from swiftsage.swift.config import ModelConfig
 
@@ -53,7 +54,7 @@ def typed(node: DictConfig, schemas: Sequence[type[T]], group: str) -> T:
 def _container(node: DictConfig | None) -> dict[str, Any]:
     if node is None:
         return {}
-    return OmegaConf.to_container(node, resolve=True)  # type: ignore[return-value]
+    return to_dict(node, resolve=True)
 
 
 @dataclass(frozen=True)
