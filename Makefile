@@ -41,11 +41,11 @@ browser:  ## Debian's chromium + chromium-driver (/usr/bin/chromium) for the bro
 quickstart: install  ## install, then run the main job offline on CPU
 	$(PY) run.py +experiment=quickstart
 
-test: install  ## install, then run the default test suite, both tiers (~16 min on 2 cores)
+test: install  ## install, then run the default test suite, both tiers (10–16 min on 2 cores)
 	$(PY) -m pytest -m "not slow" -q
 
 .PHONY: test-fast
-test-fast: install  ## the fast tier only: no simulator, training or Python subprocesses (~2.5 min)
+test-fast: install  ## the fast tier only: no simulator, training or Python subprocesses (~3 min)
 	$(PY) -m pytest -m "not slow and not integration" -q
 
 test-all: install  ## every test, the slow ones too
