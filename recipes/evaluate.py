@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from omegaconf import DictConfig, OmegaConf
 
@@ -40,10 +40,44 @@ def eval_identity(eval_cfg: DictConfig) -> dict:
     }
 
 
+# keys added after runs existed, at the values those runs played with: left out of the
+# identity at these values, so the runs keep their folder
+NEUTRAL_KEYS: dict[str, Any] = {
+    "validity": "accepted",  # agent.validity (and agent.build.validity)
+    "formal_keeps_spaces": False,  # prompt.original
+    "formal_literals": {},  # prompt.original
+}
+
+
+def without_neutral(node: Any) -> Any:
+    """``node`` (a plain container) without the :data:`NEUTRAL_KEYS` at their values."""
+    if isinstance(node, dict):
+        return {
+            key: without_neutral(value)
+            for key, value in node.items()
+            if not (key in NEUTRAL_KEYS and value == NEUTRAL_KEYS[key])
+        }
+    if isinstance(node, list):
+        return [without_neutral(value) for value in node]
+    return node
+
+
+def agent_identity(agent_cfg: DictConfig) -> dict:
+    """``agent`` as it names a run: the validity in effect (``agent.validity``) without the
+    presets' proposals of it (``agent.rules.validity``, ``switch.validity``), and without
+    the :data:`NEUTRAL_KEYS`."""
+    agent = OmegaConf.to_container(agent_cfg, resolve=True)
+    assert isinstance(agent, dict)
+    for node in (agent.get("rules"), agent.get("build", {}).get("switch")):
+        if isinstance(node, dict):
+            node.pop("validity", None)
+    return without_neutral(agent)
+
+
 def run_identity(cfg: DictConfig) -> dict:
     """What makes two evaluation runs the same run (it names the run's folder)."""
     identity = {
-        "agent": OmegaConf.to_container(cfg.agent, resolve=True),
+        "agent": agent_identity(cfg.agent),
         "eval": eval_identity(cfg.eval),
         "env": {"deterministic": cfg.env.deterministic},
     }
@@ -55,7 +89,7 @@ def run_identity(cfg: DictConfig) -> dict:
     if cfg.agent.uses_llm:
         # how calls are paced does not change what is played
         identity["llm"] = {k: v for k, v in redact_secrets(cfg.llm).items() if k != "rate_limit"}
-        identity["prompt"] = OmegaConf.to_container(cfg.prompt, resolve=True)
+        identity["prompt"] = without_neutral(OmegaConf.to_container(cfg.prompt, resolve=True))
     return identity
 
 

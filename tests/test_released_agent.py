@@ -51,7 +51,10 @@ def make_agent(compose_run, llm_server):
                   retry=RetryConfig(max_retries=0), cache=None)  # fmt: skip
         sage = Sage.from_config(llm, cfg.prompt, trajectories=None)
         contexts = ContextBuilder.create("v4", 10)
-        return build_swiftsage(contexts, sage, cfg.switch, cfg.agent.stop, ranker)
+        validity = cfg.agent.validity
+        return build_swiftsage(
+            contexts, sage, cfg.switch, cfg.agent.stop, ranker, validity=validity
+        )
 
     return make
 
@@ -59,7 +62,8 @@ def make_agent(compose_run, llm_server):
 def test_the_switch_preset_picks_the_agent(make_agent, compose_run):
     assert isinstance(make_agent(), ReleasedSwiftSage)
     cfg = compose_run()
-    paper = build_swiftsage(ContextBuilder.create("v4", 10), None, cfg.switch, cfg.agent.stop)
+    contexts = ContextBuilder.create("v4", 10)
+    paper = build_swiftsage(contexts, None, cfg.switch, cfg.agent.stop, validity=cfg.agent.validity)
     assert isinstance(paper, SwiftSageAgent)
     with pytest.raises(ConfigError, match="reselect_candidates"):
         make_agent("prompt=sage_paper")  # no select template for the buffer repair
@@ -84,6 +88,31 @@ def test_an_invalid_top_beam_at_step_1_takes_swifts_top_3_fallback(session, make
     assert decision.module == "swift" and decision.action == "look at chair"
     assert decision.info["switch_reason"] == "top1_invalid"
     assert decision.info["candidates_valid"] == [False, True, False, True, True]
+
+
+def test_valid_means_listed_in_the_filtered_list(session, make_agent):
+    episode = Episode(session, make_agent())
+    # the parser reads these, the list does not hold them: not Swift's top-1
+    decision = episode.step(["LOOK AROUND", "look around", "teleport to kitchen"])
+    assert decision.info["candidates_valid"][:2] == [False, True]
+    assert decision.info["validity"] == "listed" and decision.action != "LOOK AROUND"
+
+
+def test_a_repaired_go_to_is_sent_and_recorded_as_the_teleport(session, make_agent):
+    agent = make_agent()
+    episode = Episode(session, agent)
+    decision = episode.step(["go to kitchen"])  # only `teleport to kitchen` is listed
+    assert decision.action == "teleport to kitchen" and decision.module == "swift"
+    assert agent.state.entries[-1].action == "teleport to kitchen"  # as sent
+    assert "go to kitchen (+8) --> You go to the kitchen." in episode.context  # Swift's view
+
+
+def test_one_override_turns_the_parser_test_on(session, make_agent):
+    agent = make_agent("agent.validity=accepted")
+    episode = Episode(session, agent)
+    decision = episode.step(["LOOK AROUND", "look around"])
+    assert decision.info["candidates_valid"][:2] == [True, True]
+    assert "validity" not in decision.info  # accepted: the layout records had before
 
 
 def test_an_invalid_top_beam_at_step_5_calls_sage(session, make_agent, llm_server):

@@ -12,6 +12,7 @@ from swiftsage.rules.look import clean_look, clean_look_lines
 from swiftsage.sage import ActionTable
 from swiftsage.sage.answers import parse_released, recover_action
 from swiftsage.sage.demos import DemoLine, collapse_pairs
+from swiftsage.sage.original import released_table
 
 LOOK = (
     "This room is called the kitchen. In it, you see: \n"
@@ -39,7 +40,7 @@ def rules(prompt):
 
 @pytest.fixture(scope="module")
 def table(prompt):
-    return ActionTable(prompt.action_types, case_sensitive=True)
+    return released_table(prompt)
 
 
 def entries(*steps: tuple[str, str], location: str = "kitchen") -> list[HistoryEntry]:
@@ -215,6 +216,9 @@ def test_ground_collapse_looks_5_back_and_4_ahead_and_keeps_the_last_10(rules, t
         ("SEE(x)", None),
         ("PICK()", None),
         ("", None),
+        ("CHOOSE(0)", "0"),  # an ambiguity answer (data_utils.py:479-480)
+        ("CHOOSE(1)", "1"),
+        ("CHOOSE(2)", None),
     ],
 )
 def test_recover_action_rules(table, formal, action):
@@ -247,6 +251,16 @@ def test_recover_action_can_ignore_case(prompt):
         ("wait 5", None),
         ("inventory", None),
         ("Focus on x", None),
+        ("0", "CHOOSE(0)"),
+        ("1", "CHOOSE(1)"),
+        # spaces as written (data_utils.py:523-559 matches the raw string)
+        (
+            "focus on seed jar (containing a round green  pea seed)",
+            "FOCUS(seed jar (containing a round green  pea seed))",
+        ),
+        ("pick up ball ", "PICK(ball )"),
+        ("look around ", "SEE()"),
+        (" pick up ball", None),
     ],
 )
 def test_formalize_action_rules(table, action, formal):

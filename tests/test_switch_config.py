@@ -6,6 +6,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
+from recipes.evaluate import run_identity
 from swiftsage.agents.config import OriginalSwitchConfig
 from swiftsage.rules.valid import FilterRules
 from swiftsage.tasks import TASK_IDS
@@ -94,3 +95,34 @@ def test_the_paper_experiments_use_the_released_presets(compose_cfg):
         assert cfg.agent.stop.min_entries == 100 and cfg.agent.stop.zero_reward_window == 30
     back = compose_cfg("+experiment=swiftsage_gpt4", "switch=paper")
     assert back.switch.policy == "paper" and back.switch.original is None
+
+
+@pytest.mark.parametrize(
+    ("overrides", "validity"),
+    [
+        (("agent=swiftsage",), "accepted"),
+        (("agent=swiftsage", "switch=original"), "listed"),
+        (("agent=sage_only",), "accepted"),
+        (("agent=swift_only",), "accepted"),
+        (("agent=swift_only", "agent/rules=swift_only_original"), "listed"),
+        (("agent=saycan", "agent/rules=saycan_original"), "listed"),
+        (("agent=react", "agent/rules=react_original"), "listed"),
+        (("agent=reflexion", "agent/rules=reflexion_original"), "listed"),
+        (("agent=react", "agent/rules=react_original", "agent.validity=accepted"), "accepted"),
+        (("agent=swiftsage", "switch=original", "agent.validity=accepted"), "accepted"),
+        (("agent=react", "agent.validity=listed"), "listed"),
+    ],
+)
+def test_validity_comes_from_the_preset_and_one_override_flips_it(compose_cfg, overrides, validity):
+    agent = compose_cfg(*overrides).agent
+    assert agent.validity == validity and agent.build.validity == validity
+
+
+def test_validity_accepted_leaves_a_run_identity_as_it_was(compose_cfg):
+    listed = run_identity(compose_cfg("agent=swiftsage", "switch=original"))["agent"]
+    assert listed["validity"] == "listed" and listed["build"]["validity"] == "listed"
+    accepted = compose_cfg("agent=swiftsage", "switch=original", "agent.validity=accepted")
+    assert "validity" not in str(run_identity(accepted)["agent"])  # the switch's proposal too
+    react = compose_cfg("agent=react", "agent/rules=react_original", "agent.validity=accepted")
+    assert "validity" not in str(run_identity(react)["agent"])
+    assert "validity" not in str(run_identity(compose_cfg("agent=react"))["agent"])

@@ -10,7 +10,7 @@ import pytest
 from swiftsage.agents.saycan import rerank_targets
 from swiftsage.agents.swift_only import best_candidate
 from swiftsage.env.episode import EpisodeSpec, StepRequest, start_episode, take_step
-from swiftsage.env.grounding import is_valid, nearest_valid
+from swiftsage.env.grounding import Validity, is_valid, nearest_valid, validity_test
 from swiftsage.env.validity import ParserTable, Trigger, simulator_text
 from swiftsage.env.view import EnvView
 from swiftsage.tasks import get_task
@@ -169,7 +169,11 @@ def test_agents_accept_what_the_simulator_accepts(kitchen):
     assert is_valid(unlisted, kitchen) and kitchen.accepts(unlisted)
     assert kitchen.canonical(unlisted) == "pick up thermometer"
     assert not is_valid("pick up unicorn", kitchen)
-    assert best_candidate(["pick up unicorn", unlisted], kitchen, avoid=None) == unlisted
+    accepted = validity_test(Validity.accepted, kitchen)
+    assert best_candidate(["pick up unicorn", unlisted], accepted, avoid=None) == unlisted
+    listed = validity_test(Validity.listed, kitchen)
+    assert not listed(unlisted) and listed("pick up thermometer")
+    assert best_candidate([unlisted, "pick up thermometer"], listed, None) == "pick up thermometer"
     grounded = nearest_valid(unlisted, kitchen.valid_actions, kitchen.accepts)
     assert grounded.exact and grounded.action == unlisted
     assert nearest_valid("pick up thermometr", kitchen.valid_actions, kitchen.accepts).distance == 1
@@ -182,7 +186,8 @@ def test_saycan_ranks_accepted_candidates_the_list_spells_otherwise(kitchen):
     )
     assert kitchen.accepts(unlisted) and kitchen.canonical(unlisted) is None
     candidates = [unlisted, "Pick Up The Thermometer", "pick up unicorn", unlisted]
-    assert rerank_targets(candidates, kitchen) == [*listed, unlisted]
+    assert rerank_targets(candidates, kitchen, Validity.accepted) == [*listed, unlisted]
+    assert rerank_targets(candidates, kitchen, Validity.listed) == listed
 
 
 def test_a_view_without_a_parser_falls_back_to_the_list():

@@ -8,9 +8,11 @@ name: sage_only
 paper_row: null
 uses_swift: false
 uses_llm: true
+validity: ${switch.validity}   # listed | accepted; set: overrides the switch's
 parts: [sage]   # built once per run (swiftsage.agents.factory)
 build:
   _target_: swiftsage.agents.sage_only.SageOnlyAgent
   _partial_: true
   switch: ${switch}
+  validity: ${agent.validity}
   fallback_action: look around    # when Sage gives nothing usable

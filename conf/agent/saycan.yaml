@@ -12,6 +12,7 @@ uses_swift: false
 uses_llm: true
 step_limit: ${agent.rules.step_limit}               # set: overrides eval.step_limit
 resolve_ambiguity: ${agent.rules.resolve_ambiguity} # set: overrides env.resolve_ambiguity
+validity: ${agent.rules.validity}   # listed | accepted; set: overrides the preset's
 parts: [llm, prompt, demos, reranker]   # built once per run (swiftsage.agents.factory)
 reranker:
   _target_: swiftsage.baselines.rerank.SentenceReranker
@@ -26,3 +27,4 @@ build:
   grounding: ${agent.rules.grounding}
   loop_stop: ${agent.rules.loop_stop}
   placeholder: ${agent.rules.placeholder}
+  validity: ${agent.validity}

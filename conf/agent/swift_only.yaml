@@ -12,6 +12,7 @@ uses_swift: true
 uses_llm: false
 step_limit: ${agent.rules.step_limit}               # set: overrides eval.step_limit
 resolve_ambiguity: ${agent.rules.resolve_ambiguity} # set: overrides env.resolve_ambiguity
+validity: ${agent.rules.validity}   # listed | accepted; set: overrides the preset's
 build:
   _target_: swiftsage.agents.swift_only.SwiftOnlyAgent
   _partial_: true
@@ -19,4 +20,5 @@ build:
   grounding: ${agent.rules.grounding}
   loop_stop: ${agent.rules.loop_stop}
   placeholder: ${agent.rules.placeholder}
+  validity: ${agent.validity}
   fallback_action: ${agent.rules.fallback_action}

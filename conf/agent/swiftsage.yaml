@@ -9,6 +9,7 @@ name: swiftsage
 paper_row: swiftsage_gpt4
 uses_swift: true
 uses_llm: true
+validity: ${switch.validity}   # listed | accepted; set: overrides the switch's
 parts: [sage, fallback_ranker]   # fallback_ranker: built only for switch=original
 stop:                     # the released loop's caps (switch=original; ORIGINAL_CODE.md B14, A2.4)
   min_entries: 100        # stop once this many rewards (the placeholder counts; null: never) …
@@ -19,4 +20,5 @@ build:
   _target_: swiftsage.agents.swiftsage.build_swiftsage
   _partial_: true
   switch: ${switch}
+  validity: ${agent.validity}
   stop: ${agent.stop}

@@ -22,6 +22,12 @@ demos:
   collapse_pairs: true    # "repeat the previous two actions N more times" lines (C4)
   observation_chars: 200
 
+# The released parser's rules are the schema's defaults (OriginalConfig, sage/config.py),
+# except these two, whose defaults keep the behaviour runs had before they were named
+original:
+  formal_keeps_spaces: true   # C6.4: `focus on a  b` → `FOCUS(a  b)`, its spaces as written
+  formal_literals: {"CHOOSE(0)": "0", "CHOOSE(1)": "1"}   # C6.3/C6.4, tried first both ways
+
 # The formal types the released parser reads (recover_action, DU:477-521) and writes back
 # (formalize_action, DU:523-559), with their names and aliases as written there (matched
 # case-sensitively). `listed` types are shown to the LLM in this order (C3.18).

@@ -10,6 +10,10 @@ defaults:
 
 name: original
 policy: original
+# every "∈ V" of the released loop (repair and accept, arbitration, the buffer, blind trials,
+# the re-selection) is exact membership in the filtered valid list V; accepted: the
+# simulator's parser, for actions whose listed spelling the filter keeps
+validity: listed
 original:
   valid_filter:                     # B1: what "∈ V" means (rules/valid.py)
     added: [wait, wait1]            # added to the simulator's valid actions

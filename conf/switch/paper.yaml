@@ -5,6 +5,7 @@ defaults:
 
 name: paper
 policy: paper              # the paper's rules below (original: the released code's, switch=original)
+validity: accepted         # an action is valid when the simulator's parser accepts it
 stuck_window: 5            # the last 5 rewards sum to 0: stuck
 max_buffer_failures: 2     # 2 consecutive invalid/exception actions end a Sage buffer
 critical_prefixes: ["focus on"]   # Swift may not take these before Sage has run

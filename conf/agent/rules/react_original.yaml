@@ -10,6 +10,7 @@ defaults:
 name: react_original
 step_limit: 100
 resolve_ambiguity: false
+validity: listed             # the released code tested membership in its lists
 max_thoughts: null           # any number of thoughts in a row
 think_turns_count: true      # [Q-32]
 max_turns: 200               # max_steps = 2 × env_step_limit, thoughts included

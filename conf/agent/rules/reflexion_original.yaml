@@ -10,6 +10,7 @@ defaults:
 name: reflexion_original
 step_limit: 100
 resolve_ambiguity: false
+validity: listed             # the released code tested membership in its lists
 max_thoughts: null
 think_turns_count: true      # [Q-32]
 max_turns: 200

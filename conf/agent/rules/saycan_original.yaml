@@ -9,6 +9,7 @@ defaults:
 name: saycan_original
 step_limit: 100
 resolve_ambiguity: false
+validity: listed             # the released code tested membership in its lists
 grounding:                   # findValidActionNew (eval_utils.py:166-255); the other keys
   nearest: sentence_similarity   # default to the released values (baselines/config.py)
 loop_stop: {window: 5, distinct: 2}

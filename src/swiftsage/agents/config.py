@@ -24,6 +24,7 @@ from swiftsage.baselines.config import (
     SayCanRulesConfig,
     SwiftOnlyRulesConfig,
 )
+from swiftsage.env.grounding import Validity
 from swiftsage.rules.valid import FilterRules
 
 
@@ -81,6 +82,7 @@ class SwitchConfig:
 
     name: str = MISSING
     policy: SwitchPolicy = MISSING
+    validity: Validity = MISSING  # the test behind every "is this action valid" of the agent
     original: OriginalSwitchConfig | None = None  # the rules when policy is original
     stuck_window: int = MISSING
     max_buffer_failures: int = MISSING
@@ -116,6 +118,11 @@ class AgentConfig:
         return ()
 
     @property
+    def validity(self) -> Validity | None:
+        """The agent's validity test (``agent.validity``; ``None``: it tests none)."""
+        return None
+
+    @property
     def step_limit(self) -> int | None:
         """The agent's own step limit over ``eval.step_limit`` (``None``: eval's)."""
         return None
@@ -142,6 +149,7 @@ class RulesBuildConfig(PartialConfig):
     loop_stop: LoopStopConfig | None = MISSING
     placeholder: str = MISSING
     fallback_action: str = MISSING
+    validity: Validity = MISSING
 
 
 @dataclass
@@ -167,6 +175,7 @@ class ReflexionBuildConfig(ReActBuildConfig):
 class SageOnlyBuildConfig(PartialConfig):
     switch: SwitchConfig = MISSING
     fallback_action: str = MISSING
+    validity: Validity = MISSING
 
 
 @dataclass
@@ -183,6 +192,7 @@ class StopConfig:
 class SwiftSageBuildConfig(PartialConfig):
     switch: SwitchConfig = MISSING
     stop: StopConfig = MISSING
+    validity: Validity = MISSING
 
 
 @dataclass
@@ -192,6 +202,7 @@ class BaselineAgentConfig(AgentConfig):
 
     step_limit: int | None = MISSING
     resolve_ambiguity: bool | None = MISSING
+    validity: Validity = MISSING  # set: overrides the preset's (agent.rules.validity)
 
 
 @dataclass
@@ -224,12 +235,14 @@ class ReflexionAgentConfig(ReActAgentConfig):
 @dataclass
 class SageOnlyAgentConfig(AgentConfig):
     parts: list[Part] = MISSING
+    validity: Validity = MISSING  # set: overrides the switch's (switch.validity)
     build: SageOnlyBuildConfig = MISSING
 
 
 @dataclass
 class SwiftSageAgentConfig(AgentConfig):
     parts: list[Part] = MISSING
+    validity: Validity = MISSING  # set: overrides the switch's (switch.validity)
     stop: StopConfig = MISSING  # read by switch=original's loop
     build: SwiftSageBuildConfig = MISSING
 

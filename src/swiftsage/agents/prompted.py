@@ -11,6 +11,7 @@ message), and the agent's ``grounding`` and ``loop_stop`` (:mod:`swiftsage.basel
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 from swiftsage.agents.base import EpisodeInfo, NoSwift
@@ -20,7 +21,7 @@ from swiftsage.baselines.released import Embed, Grounded, RecordedActions, flatt
 from swiftsage.baselines.templates import require_prompt
 from swiftsage.baselines.transcript import PromptWindow, cut_demos
 from swiftsage.baselines.turns import TurnLog, recent
-from swiftsage.env.grounding import is_valid
+from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message, TemplateSet, prompt_name
@@ -51,6 +52,7 @@ class PromptedAgent(NoSwift):
         grounding: ReleasedGroundingConfig | None = None,
         loop_stop: LoopStopConfig | None = None,
         placeholder: str = "look around",
+        validity: Validity = Validity.accepted,
     ) -> None:
         require_prompt(prompt, self.schema, self.name, self.option)
         self.llm = llm
@@ -61,6 +63,7 @@ class PromptedAgent(NoSwift):
         self.text = TemplateSet(prompt, keys, prompt_name(prompt))
         self.log = TurnLog(prompt.history.observation_chars, prompt.history.condense)
         self.recorded = RecordedActions(grounding, loop_stop, placeholder)
+        self.validity = Validity(validity)
         self.window = PromptWindow(prompt.length)
         self.start = ""
 
@@ -126,7 +129,16 @@ class PromptedAgent(NoSwift):
     def ground_released(
         self, predictions: list[str], view: EnvView, embed: Embed | None = None
     ) -> Grounded:
-        """F0 on the current view, with the validity test of every agent."""
+        """F0 on the current view, under the agent's validity test."""
         rules = self.recorded.filter(view.look, view.inventory)
         valid = view.valid_actions or ()
-        return rules.ground(predictions, valid, lambda action: is_valid(action, view), embed)
+        return rules.ground(predictions, valid, validity_test(self.validity, view), embed)
+
+    def valid(self, view: EnvView) -> Callable[[str], bool]:
+        """The agent's validity test in ``view`` (``agent.validity``)."""
+        return validity_test(self.validity, view)
+
+    @property
+    def validity_info(self) -> dict[str, str]:
+        """The step's ``info`` entry naming the validity test (none for ``accepted``)."""
+        return validity_info(self.validity)

@@ -112,11 +112,12 @@ class ReActAgent(PromptedAgent):
             info["problem"] = step.problem
             return self.fallback_action
         info["generated"] = step.action
+        info.update(self.validity_info)
         if self.recorded.grounding is not None:
             grounded = self.ground_released([step.action], view)
             info["grounding"] = grounded.how
             return grounded.action or self.fallback_action
-        nearest = nearest_valid(step.action, view.valid_actions or (), view.accepts)
+        nearest = nearest_valid(step.action, view.valid_actions or (), self.valid(view))
         if nearest is None:
             return step.action
         if not nearest.exact:

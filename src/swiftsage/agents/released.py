@@ -20,7 +20,7 @@ from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.data.formats import visited_rooms
-from swiftsage.env.grounding import ground_go_to, is_valid
+from swiftsage.env.grounding import Validity, ground_go_to, is_valid, validity_info
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
 from swiftsage.errors import ConfigError
@@ -65,9 +65,9 @@ class StopRules:
 def in_v(
     listed: Sequence[str], view: EnvView, keeps: Callable[[str], bool]
 ) -> Callable[[str], bool]:
-    """The released code's "∈ V" over the project's validity test: an action of the
-    filtered list ``listed``, or one the simulator accepts whose listed spelling the filter
-    kept; an accepted action the list spells no way is judged by the filter (``keeps``)."""
+    """The released code's "∈ V" under ``validity: accepted``: an action of the filtered
+    list ``listed``, or one the simulator accepts whose listed spelling the filter kept; an
+    accepted action the list spells no way is judged by the filter (``keeps``)."""
     members = set(listed)
 
     def valid(action: str) -> bool:
@@ -129,12 +129,13 @@ class ReleasedSwiftSage:
     needs_gold_path = False
 
     def __init__(self, contexts: Any, sage: Any, switch: Any, stop: Any = None,
-                 fallback_ranker: Any = None) -> None:  # fmt: skip
+                 fallback_ranker: Any = None, *, validity: Validity) -> None:  # fmt: skip
         if switch.original is None:
             raise ConfigError("the released SwiftSage needs switch=original (switch.original)")
         self.contexts = contexts
         self.sage = sage
         self.rules = switch.original
+        self.validity = Validity(validity)
         self.stop = StopRules(**dict(stop or {}))
         self.ranker = fallback_ranker
         if self.rules.reselect_candidates > 0 and not getattr(sage.prompt, "select", None):
@@ -187,8 +188,15 @@ class ReleasedSwiftSage:
         return action in filter_valid_actions([action], self.state.task_id, self.state.task,
                                               self.rules.valid_filter)  # fmt: skip
 
+    def _in_v(self, listed: list[str]) -> Callable[[str], bool]:
+        """What "∈ V" means in this state: membership in the filtered list (``listed``, as
+        released) or the simulator's parser over it (``accepted``, :func:`in_v`)."""
+        if self.validity is Validity.listed:
+            return frozenset(listed).__contains__
+        return in_v(listed, self.view, self._filter_keeps)
+
     def _decision(self, action: str, module: str, **info: Any) -> Decision:
-        merged = {**self._info, **info}
+        merged = {**self._info, **info, **validity_info(self.validity)}
         calls, self._calls, self._info = tuple(self._calls), [], {}
         return Decision(action, module, calls, merged)
 
@@ -203,7 +211,7 @@ class ReleasedSwiftSage:
                 yield self._end("idle")
                 return
             listed = self._valid_list()
-            valid = in_v(listed, self.view, self._filter_keeps)
+            valid = self._in_v(listed)
             room = current_room(self.view.look)
             s.room_looks[room or ""] = self.view.look
             s.looks.append(self.view.look)
@@ -236,9 +244,12 @@ class ReleasedSwiftSage:
                 return
 
     def _record(self, action: str, view: EnvView, room: str | None) -> None:
-        """B12.3–B13: append the step (issued in ``room``), note a failure, count focuses."""
+        """B12.3–B13: append the step (issued in ``room``) as it was sent, note a failure,
+        count focuses."""
         s = self.state
         s.idle = 0
+        if view.step is not None:
+            action = view.step.action
         reward = (view.score - s.last_score) / 100
         s.last_score = view.score
         s.entries.append(HistoryEntry(action, view.observation, view.score / 100, reward, room))

@@ -16,7 +16,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from swiftsage.env.grounding import ground_go_to, is_valid
+from swiftsage.env.grounding import Validity, ground_go_to, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.sage.memory import SageState
 from swiftsage.sage.sage import Grounding, Plan
@@ -48,15 +48,21 @@ class SageBuffer:
     """The buffered actions of one episode, their failure count, and what was dropped.
 
     ``sage`` plans and grounds (:class:`~swiftsage.sage.sage.Sage`); ``signals_exception``
-    tells whether an observation reports a failed action.
+    tells whether an observation reports a failed action; ``validity`` which entries are
+    valid.
     """
 
     def __init__(
-        self, sage: Any, max_failures: int, signals_exception: Callable[[str], bool]
+        self,
+        sage: Any,
+        max_failures: int,
+        signals_exception: Callable[[str], bool],
+        validity: Validity = Validity.accepted,
     ) -> None:
         self.sage = sage
         self.max_failures = max_failures
         self.signals_exception = signals_exception
+        self.validity = validity
         self.entries: deque[str] = deque()
         self.failures = 0  # consecutive failures of buffered actions
         self._dropped: list[str] = []  # entries removed since the last decision
@@ -86,11 +92,8 @@ class SageBuffer:
         """Skip invalid entries at the head (each a failure) and drop the buffer at the
         limit; the count restarts once the buffer is empty. Returns how many were skipped."""
         skipped = 0
-        while (
-            self.entries
-            and self.failures < self.max_failures
-            and not is_valid(self.entries[0], view)
-        ):
+        valid = validity_test(self.validity, view)
+        while self.entries and self.failures < self.max_failures and not valid(self.entries[0]):
             self._dropped.append(self.entries.popleft())
             skipped += 1
             self.failures += 1

@@ -15,6 +15,7 @@ from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
 from swiftsage.agents.sage_buffer import SageBuffer
+from swiftsage.env.grounding import Validity, validity_info
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
@@ -25,10 +26,12 @@ class SageOnlyAgent(NoSwift):
     needs_valid_actions = True
     needs_gold_path = False
 
-    def __init__(self, sage: Any, switch: Any, fallback_action: str = "look around") -> None:
+    def __init__(self, sage: Any, switch: Any, fallback_action: str = "look around",
+                 validity: Validity = Validity.accepted) -> None:  # fmt: skip
         self.sage = sage
         matcher = PhraseMatcher(switch.exception_phrases)
-        self.buffer = SageBuffer(sage, switch.max_buffer_failures, matcher)
+        self.validity = Validity(validity)
+        self.buffer = SageBuffer(sage, switch.max_buffer_failures, matcher, self.validity)
         self.fallback_action = fallback_action
         self.task_id = ""
         self.task = ""
@@ -49,7 +52,8 @@ class SageOnlyAgent(NoSwift):
         skipped = self.buffer.prune(view)
         if self.buffer:
             action, event = self.buffer.pop(view)
-            return Decision(action, "sage", info=event | self.buffer.take_dropped())
+            popped = event | validity_info(self.validity) | self.buffer.take_dropped()
+            return Decision(action, "sage", info=dict(popped))
         state = SageState(self.task_id, self.task, tuple(self.steps), view.look, view.inventory)
         call = self.buffer.refill(state)
         skipped += self.buffer.prune(view)
@@ -58,6 +62,7 @@ class SageOnlyAgent(NoSwift):
                                 "dropped": len(grounding.dropped), "skipped": skipped,
                                 "plan": call.plan.text,
                                 "buffer_actions": list(grounding.actions),
+                                **validity_info(self.validity),
                                 **self.buffer.take_dropped()}  # fmt: skip
         if not self.buffer:
             info["fallback"] = True

@@ -23,14 +23,18 @@ from swiftsage.baselines.config import SayCanPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.parsing import parse_candidates
 from swiftsage.baselines.rerank import SentenceReranker
+from swiftsage.env.grounding import Validity
 from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message
 
 
-def rerank_targets(candidates: Sequence[str], view: EnvView) -> list[str]:
-    """The listed valid actions, then each accepted candidate the list does not spell."""
+def rerank_targets(candidates: Sequence[str], view: EnvView, validity: Validity) -> list[str]:
+    """The listed valid actions, then (``accepted``) each accepted candidate the list does
+    not spell."""
     listed = list(view.valid_actions or ())
+    if validity is Validity.listed:
+        return listed
     extra = [c for c in candidates if view.accepts(c) and view.canonical(c) is None]
     return listed + list(dict.fromkeys(extra))
 
@@ -61,11 +65,12 @@ class SayCanAgent(PromptedAgent):
         if stop is not None:
             return Decision("", self.name, end_episode=stop)
         proposals, calls, info = self._propose(view)
+        info.update(self.validity_info)
         if self.recorded.grounding is not None:
             grounded = self.ground_released(proposals or [""], view, self.reranker.embed)
             info["grounding"] = grounded.how
             return Decision(grounded.action or self.fallback_action, self.name, calls, info)
-        ranked = self.reranker.rank(proposals, rerank_targets(proposals, view))
+        ranked = self.reranker.rank(proposals, rerank_targets(proposals, view, self.validity))
         if not ranked:
             info["fallback"] = "no candidate" if not proposals else "no valid action"
             return Decision(self.fallback_action, self.name, calls, info)

@@ -13,7 +13,7 @@ from typing import Any
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
 from swiftsage.baselines.released import RecordedActions, rewrite
-from swiftsage.env.grounding import is_valid
+from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
 
@@ -50,9 +50,11 @@ class SwiftHistory:
         return self.executed[-1].action if len(self.executed) > 1 else None
 
 
-def best_candidate(candidates: Sequence[str], view: EnvView, avoid: str | None) -> str | None:
-    """The first valid candidate that is not ``avoid``; ``None`` when none is valid."""
-    return next((c for c in candidates if c != avoid and is_valid(c, view)), None)
+def best_candidate(
+    candidates: Sequence[str], valid: Callable[[str], bool], avoid: str | None
+) -> str | None:
+    """The first ``valid`` candidate that is not ``avoid``; ``None`` when none is valid."""
+    return next((c for c in candidates if c != avoid and valid(c)), None)
 
 
 class SwiftOnlyAgent:
@@ -67,11 +69,13 @@ class SwiftOnlyAgent:
         loop_stop: LoopStopConfig | None = None,
         placeholder: str = "look around",
         fallback_action: str = "look around",
+        validity: Validity = Validity.accepted,
     ) -> None:
         self.history = SwiftHistory(contexts)
         self.avoid_repeats = avoid_repeats
         self.recorded = RecordedActions(grounding, loop_stop, placeholder)
         self.fallback_action = fallback_action
+        self.validity = Validity(validity)
 
     def reset(self, episode: EpisodeInfo, view: EnvView) -> None:
         self.history.start(episode, view)
@@ -88,28 +92,29 @@ class SwiftOnlyAgent:
         if stop is not None:
             return Decision("", "swift", end_episode=stop)
         candidates = list(candidates or ())
+        valid = validity_test(self.validity, view)
         if self.recorded.grounding is not None and candidates:
-            return self._released(view, candidates)
+            return self._released(view, candidates, valid)
         avoid = self.history.last_action if self.avoid_repeats else None
-        choice = best_candidate(candidates, view, avoid)
+        choice = best_candidate(candidates, valid, avoid)
         fallback = next((c for c in candidates if c != avoid), candidates[0] if candidates else "")
         info = {
             "valid": choice is not None,
-            "candidates_valid": [is_valid(c, view) for c in candidates],
+            "candidates_valid": [valid(c) for c in candidates],
+            **validity_info(self.validity),
         }
         return Decision(choice or fallback or self.fallback_action, "swift", info=info)
 
-    def _released(self, view: EnvView, candidates: list[str]) -> Decision:
+    def _released(
+        self, view: EnvView, candidates: list[str], valid: Callable[[str], bool]
+    ) -> Decision:
         """F1: the released grounding of Swift's candidates (F0, without SentenceBERT)."""
         rules = self.recorded.filter(view.look, view.inventory)
-
-        def valid(action: str) -> bool:
-            return is_valid(action, view)
-
         grounded = rules.ground(candidates, view.valid_actions or (), valid)
         info: dict[str, Any] = {
             "valid": grounded.how.startswith("prediction"),
             "candidates_valid": [rules.accepts(rewrite(c, rules.cfg), valid) for c in candidates],
             "grounding": grounded.how,
+            **validity_info(self.validity),
         }
         return Decision(grounded.action or self.fallback_action, "swift", info=info)

@@ -19,7 +19,7 @@ from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.agents.config import StopConfig, SwitchConfig
 from swiftsage.agents.sage_buffer import SageBuffer
 from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate
-from swiftsage.env.grounding import is_valid
+from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
@@ -29,12 +29,16 @@ class SwiftSageAgent:
     needs_valid_actions = True
     needs_gold_path = False
 
-    def __init__(self, contexts: ContextFn, sage: Any, switch: Any) -> None:
+    def __init__(self, contexts: ContextFn, sage: Any, switch: Any,
+                 validity: Validity = Validity.accepted) -> None:  # fmt: skip
         self.history = SwiftHistory(contexts)
         self.sage = sage
         self.switch = switch
+        self.validity = Validity(validity)
         self.signals_exception = PhraseMatcher(switch.exception_phrases)
-        self.buffer = SageBuffer(sage, switch.max_buffer_failures, self.signals_exception)
+        self.buffer = SageBuffer(
+            sage, switch.max_buffer_failures, self.signals_exception, self.validity
+        )
         self._critical = tuple(switch.critical_prefixes)
         self.task_id = ""
         self.sage_has_run = False
@@ -67,10 +71,11 @@ class SwiftSageAgent:
         if self.buffer:
             return self._pop(view)
         candidates = list(candidates or ())
-        choice = best_candidate(candidates, view, self.history.last_action)
+        test = validity_test(self.validity, view)
+        choice = best_candidate(candidates, test, self.history.last_action)
         reason = self._reason_to_switch(view, choice)
         self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
-        valid = {"candidates_valid": [is_valid(c, view) for c in candidates]}
+        valid = {"candidates_valid": [test(c) for c in candidates], **validity_info(self.validity)}
         if reason is None:
             assert choice is not None  # an invalid choice is a reason to switch
             return Decision(choice, "swift", info=self._with_dropped(valid))
@@ -109,6 +114,7 @@ class SwiftSageAgent:
     def _pop(self, view: EnvView) -> Decision:
         self._last_from_buffer = True
         action, info = self.buffer.pop(view)
+        info = {**info, **validity_info(self.validity)}
         return Decision(action, "sage", info=self._with_dropped(info))
 
     def _with_dropped(self, info: dict) -> dict:
@@ -122,12 +128,15 @@ def build_swiftsage(
     switch: SwitchConfig,
     stop: StopConfig | None = None,
     fallback_ranker: Any = None,
+    *,
+    validity: Validity,
 ) -> Any:
     """The paper's SwiftSage, or with ``switch.policy=original`` the released code's
-    (:class:`~swiftsage.agents.released.ReleasedSwiftSage`, with ``agent.stop``)."""
+    (:class:`~swiftsage.agents.released.ReleasedSwiftSage`, with ``agent.stop``); either
+    decides validity by ``validity`` (``agent.validity``)."""
     if switch.policy == "original":
         from swiftsage.agents.released import ReleasedSwiftSage
 
         caps = asdict(stop) if stop is not None else None
-        return ReleasedSwiftSage(contexts, sage, switch, caps, fallback_ranker)
-    return SwiftSageAgent(contexts, sage, switch)
+        return ReleasedSwiftSage(contexts, sage, switch, caps, fallback_ranker, validity=validity)
+    return SwiftSageAgent(contexts, sage, switch, validity)

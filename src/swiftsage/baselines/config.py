@@ -14,6 +14,8 @@ from enum import StrEnum
 
 from omegaconf import MISSING
 
+from swiftsage.env.grounding import Validity
+
 
 class Nearest(StrEnum):
     """How the released grounding (F0) picks an action when no prediction is a candidate."""
@@ -68,6 +70,9 @@ class BaselineRulesConfig:
     loop_stop: LoopStopConfig | None = None  # null: no loop stop
     placeholder: str = "look around"  # the recorded actions start with it (F1), seen by both
     fallback_action: str = "look around"  # when an answer holds no action
+    # what "valid" means for the first pick and the nearest match: the simulator's parser
+    # (accepted), or exact membership in the list (listed, the released code's test)
+    validity: Validity = Validity.accepted
 
 
 @dataclass

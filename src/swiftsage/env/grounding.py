@@ -7,6 +7,9 @@ The simulator's own test is :meth:`EnvView.accepts <swiftsage.env.view.EnvView.a
   is accepted, that is what is sent;
 * :func:`is_valid`: an action is valid when it, or what :func:`ground_go_to` sends for it,
   is accepted;
+* :class:`Validity` names the two tests an agent may decide with: ``listed`` (exact
+  membership in the valid list, the released code's test) or ``accepted`` (:func:`is_valid`);
+  :func:`validity_test` gives either as a predicate;
 * :func:`nearest_valid`: the paper's grounding for ReAct and Reflexion (§4.2, "the valid
   action with the minimal edit distance, if required"): a valid action is kept (a
   ``go to`` as its ``teleport to``), else the listed valid action at the smallest
@@ -15,8 +18,9 @@ The simulator's own test is :meth:`EnvView.accepts <swiftsage.env.view.EnvView.a
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
+from enum import StrEnum
 
 from rapidfuzz import process
 from rapidfuzz.distance import Levenshtein
@@ -44,6 +48,29 @@ def ground_go_to(action: str, view: EnvView) -> str:
 def is_valid(action: str, view: EnvView) -> bool:
     """Whether the simulator accepts ``action`` (or the ``teleport to`` it is sent as)."""
     return view.accepts(action) or view.accepts(ground_go_to(action, view))
+
+
+class Validity(StrEnum):
+    """Which test says that an action is valid in the current state."""
+
+    listed = "listed"  # exact membership in the valid list, as the released code tested
+    accepted = "accepted"  # the simulator's parser accepts it, or the teleport it is sent as
+
+
+def validity_test(
+    validity: Validity, view: EnvView, listed: Iterable[str] | None = None
+) -> Callable[[str], bool]:
+    """``validity`` as a predicate in ``view``: ``listed`` tests membership in ``listed``
+    (default: the simulator's valid list), ``accepted`` is :func:`is_valid`."""
+    if validity is Validity.listed:
+        return frozenset(view.valid_actions or () if listed is None else listed).__contains__
+    return lambda action: is_valid(action, view)
+
+
+def validity_info(validity: Validity) -> dict[str, str]:
+    """A step's ``info`` entry naming the test that decided it; none for ``accepted``, so
+    that records keep the layout they had before the test had a name."""
+    return {} if validity is Validity.accepted else {"validity": str(validity)}
 
 
 @dataclass(frozen=True)

@@ -67,9 +67,22 @@ class ActionTable:
 
     ``case_sensitive`` tables read ScienceWorld phrasings only in the case written (the
     released code's ``formalize_action``); :meth:`find_exact` looks names up as written.
+    ``keep_spaces`` tables read an action's spaces as written (runs of spaces inside an
+    argument stay; else they collapse to one). ``literals`` pair whole formal actions with
+    whole ScienceWorld ones (``CHOOSE(0)`` ↔ ``0``), tried before any type.
     """
 
-    def __init__(self, types: Iterable[Any], *, case_sensitive: bool = False) -> None:
+    def __init__(
+        self,
+        types: Iterable[Any],
+        *,
+        case_sensitive: bool = False,
+        keep_spaces: bool = False,
+        literals: dict[str, str] | None = None,
+    ) -> None:
+        self.keep_spaces = keep_spaces
+        self.literals = dict(literals or {})
+        self._literal_formal = {action: formal for formal, action in self.literals.items()}
         self.types: list[ActionType] = []
         self._by_name: dict[str, ActionType] = {}
         self._by_spelling: dict[str, ActionType] = {}
@@ -110,15 +123,30 @@ class ActionTable:
 
     def read(self, action: str) -> tuple[ActionType, list[str]] | None:
         """The formal type and arguments of a ScienceWorld action string, if any."""
-        text = " ".join(action.split())
         for pattern, action_type in self._readers:
-            match = pattern.match(text)
-            if match:
-                groups = match.groupdict()
-                return action_type, [groups[f"a{i}"].strip() for i in range(len(groups))]
+            groups = self._match(pattern, action)
+            if groups is not None:
+                return action_type, [groups[f"a{i}"] for i in range(len(groups))]
         return None
+
+    def _match(self, pattern: re.Pattern[str], action: str) -> dict[str, str] | None:
+        """The arguments ``pattern`` reads in ``action``: with ``keep_spaces`` as written
+        (a form without arguments matches the stripped action), else space-normalised."""
+        if not self.keep_spaces:
+            match = pattern.match(" ".join(action.split()))
+            return {k: v.strip() for k, v in match.groupdict().items()} if match else None
+        match = pattern.match(action) or (
+            pattern.match(action.strip()) if not pattern.groups else None
+        )
+        return match.groupdict() if match else None
 
     def to_formal(self, action: str) -> str | None:
         """``pour a in b`` → ``POUR(a, b)``; ``None`` when no type reads it."""
+        if action.strip() in self._literal_formal:
+            return self._literal_formal[action.strip()]
         found = self.read(action)
         return found[0].formal(found[1]) if found else None
+
+    def literal_action(self, formal: str) -> str | None:
+        """The ScienceWorld action a whole formal literal stands for (``CHOOSE(0)`` → ``0``)."""
+        return self.literals.get(formal.strip())

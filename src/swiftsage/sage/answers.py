@@ -24,6 +24,9 @@ def recover_action(formal: str, table: ActionTable, *, case_sensitive: bool = Tr
     argument, or none for ``NAME()``. Arguments keep their case and spacing.
     """
     text = formal.strip()
+    literal = table.literal_action(text)
+    if literal is not None:
+        return literal
     if "(" not in text or not text.endswith(")"):
         return None
     name, inner = text[: text.index("(")], text[text.index("(") + 1 : -1]

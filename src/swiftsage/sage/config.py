@@ -174,6 +174,14 @@ class OriginalConfig:
     placeholder: Replacement = field(
         default_factory=lambda: Replacement("look around", "N/A")
     )  # the history's seed entry (A4.6): its action and observation; skipped in prompts
+    # the next two default to what runs did before the rules were named (their folders
+    # stay); prompt=sage_original sets the released values
+    # C6.4: formal actions keep an action's spaces as written (data_utils.py:523-559 matches
+    # its patterns on the raw string); false: runs of spaces collapse to one
+    formal_keeps_spaces: bool = False
+    # C6.3/C6.4: whole formal actions and the ScienceWorld input each stands for, tried
+    # first both ways (data_utils.py:479-480, 525-526: CHOOSE(0) ↔ 0, CHOOSE(1) ↔ 1)
+    formal_literals: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass

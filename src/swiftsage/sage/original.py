@@ -45,6 +45,18 @@ def history_entries(state: SageState, placeholder: Any) -> list[HistoryEntry]:
     return [seed, *steps]
 
 
+def released_table(prompt: Any) -> ActionTable:
+    """The formal action types of ``prompt`` read as the released parser reads them
+    (``prompt.original``: case, spacing, the ``CHOOSE`` literals)."""
+    rules = prompt.original
+    return ActionTable(
+        prompt.action_types,
+        case_sensitive=rules.answer.case_sensitive,
+        keep_spaces=rules.formal_keeps_spaces,
+        literals=rules.formal_literals,
+    )
+
+
 class OriginalSage(Sage):
     """:class:`~swiftsage.sage.Sage` with the released code's prompts and parser."""
 
@@ -61,9 +73,7 @@ class OriginalSage(Sage):
 
     @classmethod
     def from_prompt(cls, llm: LLM, prompt: Any, trajectories: Path | None) -> OriginalSage:
-        table = ActionTable(
-            prompt.action_types, case_sensitive=prompt.original.answer.case_sensitive
-        )
+        table = released_table(prompt)
         demos = None
         if prompt.demos.count > 0 and trajectories:
             demos = StructuredDemoBank(
