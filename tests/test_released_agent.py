@@ -99,11 +99,11 @@ def test_valid_means_listed_in_the_filtered_list(session, make_agent):
 
 
 def test_a_repaired_go_to_is_sent_and_recorded_as_the_teleport(session, make_agent):
-    agent = make_agent()
+    agent = make_agent("switch.original.rewritten_history=false")  # lists kept as recorded
     episode = Episode(session, agent)
     decision = episode.step(["go to kitchen"])  # only `teleport to kitchen` is listed
     assert decision.action == "teleport to kitchen" and decision.module == "swift"
-    assert agent.state.entries[-1].action == "teleport to kitchen"  # as sent
+    assert agent.state.entries[-1].action == "teleport to kitchen"  # as sent
     assert "go to kitchen (+8) --> You go to the kitchen." in episode.context  # Swift's view
 
 
