@@ -9,8 +9,9 @@ export WANDB_SILENT ?= true
 export HF_HUB_OFFLINE ?= 1
 export LITELLM_LOCAL_MODEL_COST_MAP ?= True
 export TOKENIZERS_PARALLELISM ?= false
+export NO_MKDOCS_2_WARNING ?= 1
 
-.PHONY: help install browser quickstart test test-all lint bench bench-gpu clean
+.PHONY: help install browser quickstart test test-all lint bench bench-gpu docs clean
 
 help:  ## list the targets
 	@grep -E '^[a-z-]+:.*## ' $(MAKEFILE_LIST) | awk -F':.*## ' '{printf "  make %-11s %s\n", $$1, $$2}'
@@ -71,5 +72,8 @@ bench: install  ## benchmarks (print their figures)
 bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
 	$(PY) benchmarks/gpu.py
 
+docs: install  ## build the docs site into site/ (mkdocs build --strict: a broken link fails)
+	$(VENV)/bin/mkdocs build --strict --site-dir site
+
 clean:  ## remove caches (keeps artifacts/ and .venv)
-	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs
+	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs site
