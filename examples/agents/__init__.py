@@ -1,0 +1,1 @@
+"""A tutorial agent (docs/tutorials/add-agent.md)."""

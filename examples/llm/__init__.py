@@ -1,0 +1,1 @@
+"""Tutorial LLM providers (docs/tutorials/add-llm.md)."""
