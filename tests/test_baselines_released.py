@@ -1,4 +1,4 @@
-"""The released baselines' rules without an episode (ORIGINAL_CODE.md F0-F5): the
+"""The released baselines' rules without an episode (docs/released-code.md#f0 to #f5): the
 grounding's candidate set and picks, the loop stop, the length control, and the
 ``agent/rules`` presets, one rule per test."""
 

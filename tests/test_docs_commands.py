@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import re
 import shlex
+from pathlib import Path
 
 import pytest
 
@@ -49,3 +50,37 @@ def test_a_stale_override_is_caught(compose_cfg):
         compose_line("python run.py recipe=evaluate eval.step_limit=many", compose_cfg)
     with pytest.raises(AssertionError, match="no option"):
         split_line("python run.py -m agent=random,randm")
+
+
+def _anchors(page: Path) -> set[str]:
+    """The anchors of a docs page: explicit ``{ #id }`` ones and heading slugs."""
+    found = set()
+    for heading in re.findall(r"^#+ (.+)$", page.read_text(), re.M):
+        explicit = re.search(r"\{ #([\w-]+) \}", heading)
+        if explicit:
+            found.add(explicit.group(1))
+        text = re.sub(r"\{.*\}|`", "", heading).strip().lower()
+        found.add(re.sub(r"\s+", "-", re.sub(r"[^\w\s-]", "", text)))
+    return found
+
+
+def test_code_and_configs_cite_pages_and_anchors_that_exist():
+    cited = re.compile(r"docs/([\w/-]+\.md)(?:#([\w-]+))?")
+    sources = [p for d in ("src", "conf", "tests", "examples", "recipes", "benchmarks")
+               for p in (ROOT / d).rglob("*") if p.suffix in (".py", ".yaml")]  # fmt: skip
+    missing = []
+    for source in sources:
+        for page, anchor in cited.findall(source.read_text()):
+            target = ROOT / "docs" / page
+            if not target.exists() or (anchor and anchor not in _anchors(target)):
+                missing.append(f"{source.relative_to(ROOT)}: docs/{page}#{anchor}")
+    assert not missing, missing
+
+
+def test_nothing_refers_to_a_path_outside_the_repository():
+    # references that point outside the repository
+    outside = re.compile(r"\.\./" + "shared" + r"\b|" + "ORIGINAL" + "_CODE")
+    files = [p for p in ROOT.rglob("*") if p.is_file() and p.suffix in (".py", ".yaml", ".md")
+             and not {".git", ".venv", "site"} & set(p.relative_to(ROOT).parts)]  # fmt: skip
+    found = [str(p.relative_to(ROOT)) for p in files if outside.search(p.read_text())]
+    assert not found, found

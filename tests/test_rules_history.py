@@ -1,4 +1,4 @@
-"""The released code's history cleaning, rule by rule (ORIGINAL_CODE.md B5.1, C3.8)."""
+"""The released code's history cleaning, rule by rule (docs/released-code.md#b5, #c3)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The released code's rules as pure functions, rule by rule (ORIGINAL_CODE.md B, D)."""
+"""The released code's rules as pure functions, rule by rule (docs/released-code.md#b, D)."""
 
 from dataclasses import replace
 

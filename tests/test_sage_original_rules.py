@@ -1,4 +1,4 @@
-"""The released code's Sage rules, one by one, as pure functions (ORIGINAL_CODE.md C2-C6)."""
+"""The released code's Sage rules, one by one, as pure functions (docs/released-code.md#c)."""
 
 from __future__ import annotations
 

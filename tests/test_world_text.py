@@ -1,4 +1,4 @@
-"""The released code's readings of simulator text (ORIGINAL_CODE.md A4, B9.9)."""
+"""The released code's readings of simulator text (docs/released-code.md#a4, B9.9)."""
 
 from __future__ import annotations
 

@@ -1,7 +1,7 @@
 # Reflexion (paper §2.3, §4.2): ReAct over several trials per variation, a reflection written
 # after each failed one and shown in the next; score: the best trial. Its rules and prompt are
 # a preset: agent/rules=reflexion_paper (the default: up to 4 trials, prompt=reflexion_paper)
-# or reflexion_original (the released code's, ORIGINAL_CODE.md F4).
+# or reflexion_original (the released code's, docs/released-code.md#f4).
 defaults:
   - reflexion_schema
   - rules: reflexion_paper

@@ -1,6 +1,6 @@
 # SayCan (paper §2.3, §4.2): the LLM (llm/) proposes next actions, SentenceBERT maps them onto
 # valid ones. Its rules and prompt are a preset: agent/rules=saycan_paper (the default,
-# prompt=saycan_paper) or saycan_original (the released code's, ORIGINAL_CODE.md F2).
+# prompt=saycan_paper) or saycan_original (the released code's, docs/released-code.md#f2).
 defaults:
   - saycan_schema
   - rules: saycan_paper

@@ -1,6 +1,6 @@
 # Swift alone (paper Table 3). Its rules are a preset: agent/rules=swift_only_paper (the
 # default: its best valid candidate each step, no immediate repeats) or swift_only_original
-# (the released code's, ORIGINAL_CODE.md F1).
+# (the released code's, docs/released-code.md#f1).
 defaults:
   - swift_only_schema
   - rules: swift_only_paper

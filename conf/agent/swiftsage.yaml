@@ -1,6 +1,6 @@
 # SwiftSage (paper §3.4): Swift acts, Sage (llm/, prompt/) takes over by the switch/ rules.
 # switch=paper runs the paper's description; switch=original the released code's loop, with
-# the stop rules below and the fallback_ranker part (README "The released code's SwiftSage").
+# the stop rules below and the fallback_ranker part (docs/switch.md#released).
 defaults:
   - swiftsage_schema
   - _self_
@@ -10,7 +10,7 @@ paper_row: swiftsage_gpt4
 uses_swift: true
 uses_llm: true
 parts: [sage, fallback_ranker]   # fallback_ranker: built only for switch=original
-stop:                     # the released loop's caps (switch=original; ORIGINAL_CODE.md B14, A2.4)
+stop:                     # the released loop's caps (switch=original; docs/released-code.md#b14, A2.4)
   min_entries: 100        # stop once this many rewards (the placeholder counts; null: never) …
   zero_reward_window: 30  # … end with this many zero rewards
   max_steps: 600          # recorded steps (2 × the released 300-move limit)

@@ -1,4 +1,4 @@
-# ReAct's prompt with the released structure, version 1 (ORIGINAL_CODE.md F3,
+# ReAct's prompt with the released structure, version 1 (docs/released-code.md#f3,
 # baselines/eval_agent_react.py): saycan_original's transcript, with think lines: the example
 # has a plan thought first and a thought before each later subgoal (our subgoals, see
 # `subgoals`), each answered by "OK."; the LLM's own thoughts enter the transcript the same

@@ -1,10 +1,10 @@
-# Reflexion's prompts with the released structure, version 1 (ORIGINAL_CODE.md F4,
+# Reflexion's prompts with the released structure, version 1 (docs/released-code.md#f4,
 # baselines/eval_agent_reflexion.py, reflexion_baseline/reflexion_utils.py): react_original's
 # transcript with the memory block (the last reflections, Trial 0…) between the example and
 # the task, the retry ladder (temperatures 0, 0.2, … 1.0 until an answer has 5 characters),
 # and `reflect`: the instruction, the trial's transcript from its start look with a failure
 # line, the earlier plans (Trial #i) and a "New plan:" cue. The released reflect prompt also
-# held two ALFWorld household examples [Q-33]; they are not reproduced (see README). Wording
+# held two ALFWorld household examples [Q-33]; they are not reproduced (docs/released-code.md#f4). Wording
 # is ours. Bump `version` when the wording changes.
 defaults:
   - react_original

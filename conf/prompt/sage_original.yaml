@@ -1,4 +1,4 @@
-# Sage's prompts with the released SwiftSage code's structure (ORIGINAL_CODE.md C1-C9): the
+# Sage's prompts with the released SwiftSage code's structure (docs/released-code.md#c1 to #c9): the
 # parts, their order, what each includes, the history condensation, the answer parser, the
 # re-prompt and the buffer-repair selection follow the released code (quirks flagged as
 # [Q-n] under `original`); every word is our own. Each prompt is a single user message.

@@ -1,4 +1,4 @@
-# SayCan's prompt with the released structure, version 1 (ORIGINAL_CODE.md F2,
+# SayCan's prompt with the released structure, version 1 (docs/released-code.md#f2,
 # baselines/eval_agent_saycan.py): one user message, a transcript that grows by one turn per
 # step: a framing line, one train-split example of the task type (start look, task, each
 # "> action" with its observation), the task section (start look, task), the episode's turns,

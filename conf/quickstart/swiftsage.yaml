@@ -1,7 +1,7 @@
 # @package _global_
 # quickstart job: SwiftSage with the offline SmolLM2 on two short episodes. The tiny Swift
 # asks for help at almost every step and each Sage call takes the CPU some seconds, so the
-# episode is kept short; a real run uses the experiments of the README.
+# episode is kept short; a real run uses the experiments (docs/agents.md#experiments).
 defaults:
   - override /agent: swiftsage
   - override /llm: smollm2_local

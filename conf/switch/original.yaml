@@ -1,5 +1,5 @@
-# The released SwiftSage code's switch, focus and buffer rules (../shared ORIGINAL_CODE.md
-# A4, B, C8, D; README "The released code's SwiftSage"). Every rule is a field of
+# The released SwiftSage code's switch, focus and buffer rules (docs/released-code.md
+# #a4, #b, #c8, #d; docs/switch.md#released). Every rule is a field of
 # OriginalSwitchConfig (src/swiftsage/config/schema.py) and one override flips it, e.g.
 # switch.original.max_consecutive_sage=3 or switch.original.blind_trials=false. [Q-n] marks
 # a quirk of the released code reproduced here, with the value that turns it off. The

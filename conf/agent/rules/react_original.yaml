@@ -1,4 +1,4 @@
-# ReAct as the released code ran it (ORIGINAL_CODE.md F3, baselines/eval_agent_react.py with
+# ReAct as the released code ran it (docs/released-code.md#f3, baselines/eval_agent_react.py with
 # run_eval_react.sh): prompt=react_original (one growing transcript, one line at temperature
 # 0), the released grounding (F0) by shared words, thoughts as recorded turns [Q-32], the
 # loop stop, 100 moves and 200 turns.

@@ -1,4 +1,4 @@
-# Reflexion as the released code ran it (ORIGINAL_CODE.md F4, baselines/eval_agent_reflexion.py
+# Reflexion as the released code ran it (docs/released-code.md#f4, baselines/eval_agent_reflexion.py
 # with run_eval_reflexion.sh): react_original's rules in each of up to 10 trials, stopping at a
 # 100; the last 3 reflections shown (prompt=reflexion_original: the retry ladder and the
 # released reflection prompt's structure, without its ALFWorld examples [Q-33]).

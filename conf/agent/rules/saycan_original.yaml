@@ -1,4 +1,4 @@
-# SayCan as the released code ran it (ORIGINAL_CODE.md F2, baselines/eval_agent_saycan.py with
+# SayCan as the released code ran it (docs/released-code.md#f2, baselines/eval_agent_saycan.py with
 # run_eval_saycan.sh): prompt=saycan_original (one growing transcript, 5 one-line samples at
 # temperature 0.5), the released grounding (F0) with SentenceBERT, the loop stop, 100 moves.
 defaults:

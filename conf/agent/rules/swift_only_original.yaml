@@ -1,4 +1,4 @@
-# Swift alone as the released code ran it (ORIGINAL_CODE.md F1, baselines/eval_agent_fast_only.py
+# Swift alone as the released code ran it (docs/released-code.md#f1, baselines/eval_agent_fast_only.py
 # with run_eval_single.sh's v4.1 run: 100 moves, no SentenceBERT): the released grounding
 # (F0) of Swift's candidates, the loop stop, no ambiguity answers. One override flips a rule,
 # e.g. agent.rules.grounding.exclude_recent=0 or agent.rules.loop_stop=null.

@@ -36,7 +36,7 @@ class SwitchPolicy(StrEnum):
 
 @dataclass
 class OriginalSwitchConfig:
-    """The released code's switch, focus and buffer rules (ORIGINAL_CODE.md A4, B, C8, D):
+    """The released code's switch, focus and buffer rules (docs/released-code.md#a4, B, C8, D):
     one field per rule, each explained in ``conf/switch/original.yaml``."""
 
     valid_filter: FilterRules = field(default_factory=FilterRules)
@@ -171,7 +171,7 @@ class SageOnlyBuildConfig(PartialConfig):
 
 @dataclass
 class StopConfig:
-    """The released SwiftSage loop's caps (``switch=original``; ORIGINAL_CODE.md B14, A2.4)."""
+    """The released SwiftSage loop's caps (``switch=original``; docs/released-code.md#b14, A2.4)."""
 
     min_entries: int | None = MISSING
     zero_reward_window: int = MISSING

@@ -8,7 +8,7 @@ again, up to ``max_thoughts`` thoughts per action. An action the simulator does 
 is grounded to the nearest listed valid action by edit distance. The calls of the thoughts are
 charged to the action that follows them, so tokens per action count every call.
 
-As released (``agent/rules=react_original``, ORIGINAL_CODE.md F3): ``prompt.call`` is one
+As released (``agent/rules=react_original``, docs/released-code.md#f3): ``prompt.call`` is one
 stripped line at temperature 0, a thought when it starts with ``think_prefix``; an action
 goes through the released grounding (F0, shared words); with ``think_turns_count`` [Q-32]
 a thought is a recorded action (toward ``max_turns``, the loop stop and the last-N

@@ -7,7 +7,7 @@ reflection (``prompt.reflect``); the evaluator then replays the episode (see
 reflections so far. The episode's score is the best trial's (paper Table 1: Reflexion
 "can run up to four rounds"); every trial's score is recorded in the episode record.
 
-As released (``agent/rules=reflexion_original``, ORIGINAL_CODE.md F4): up to 10 trials,
+As released (``agent/rules=reflexion_original``, docs/released-code.md#f4): up to 10 trials,
 ReAct's released rules in each, the last ``memory_size`` (3) reflections shown, the
 ``prompt.call`` retry ladder (temperatures 0, 0.2, … 1.0 until an answer has 5
 characters), and a reflection prompt over the trial's episode text, cut to

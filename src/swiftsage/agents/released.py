@@ -1,4 +1,4 @@
-"""SwiftSage as the released code runs it (``switch=original``; ORIGINAL_CODE.md A4, B, C8, D).
+"""SwiftSage as the released code runs it (``switch=original``; docs/released-code.md#a4, B, C8, D).
 
 The released loop has iterations that send nothing to the simulator (Sage calls, vetoed
 focuses, buffer entries removed unused) and buffer trials that it sends but does not record

@@ -7,7 +7,7 @@ is executed. The valid actions ranked are the simulator's list plus every candid
 simulator accepts that the list spells otherwise (:meth:`EnvView.canonical`). An answer
 with no usable line falls back to ``fallback_action``.
 
-As released (``agent/rules=saycan_original``, ORIGINAL_CODE.md F2): ``prompt.call`` asks
+As released (``agent/rules=saycan_original``, docs/released-code.md#f2): ``prompt.call`` asks
 for 5 one-line samples at temperature 0.5, the released grounding (F0) with SentenceBERT
 picks the action, and the loop stop ends an episode that repeats itself.
 """

@@ -1,7 +1,7 @@
 """Swift alone: its best valid candidate each step, avoiding an immediate repeat.
 
 With ``grounding`` set (``agent/rules=swift_only_original``) it plays as the released
-Swift-only baseline (ORIGINAL_CODE.md F1): the released grounding of its candidates
+Swift-only baseline (docs/released-code.md#f1): the released grounding of its candidates
 (:mod:`swiftsage.baselines.released`) and, with ``loop_stop``, the loop stop.
 """
 

@@ -4,7 +4,7 @@ and of their ``agent/rules/`` presets (``saycan_paper``, ``saycan_original``, â€
 The prompt schemas are registered beside Sage's in the ``prompt`` group, each under its own
 name (``saycan_schema``, ``react_schema``); the rule schemas in ``agent/rules``
 (``swift_only_schema``, â€¦). A misspelt key or an unknown value fails at composition.
-``original`` values follow the released code (ORIGINAL_CODE.md section F, quirk ids Q-n).
+``original`` values follow the released code (docs/released-code.md#f, quirk ids Q-n).
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ class Nearest(StrEnum):
 
 @dataclass
 class ReleasedGroundingConfig:
-    """The released baselines' grounding, ``findValidActionNew`` (ORIGINAL_CODE.md F0).
+    """The released baselines' grounding, ``findValidActionNew`` (docs/released-code.md#f0).
 
     The candidates V' are the valid actions plus ``open door to <room>``, less
     ``focus on`` agent/air/rooms, less the last ``exclude_recent`` recorded actions, less

@@ -1,6 +1,6 @@
 """The released baselines' grounding and stop rules, as pure functions of strings.
 
-``findValidActionNew`` (ORIGINAL_CODE.md F0, ``eval_utils.py:166-255``) turns predictions
+``findValidActionNew`` (docs/released-code.md#f0, ``eval_utils.py:166-255``) turns predictions
 into one action; the loop stop (F1) ends an episode that repeats itself. Every threshold
 and matched string comes from :class:`~swiftsage.baselines.config.ReleasedGroundingConfig`
 and :class:`~swiftsage.baselines.config.LoopStopConfig`. "Is this prediction valid" is

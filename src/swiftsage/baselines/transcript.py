@@ -1,4 +1,4 @@
-"""The released prompts' length control (ORIGINAL_CODE.md F2): whole turns cut from the front.
+"""The released prompts' length control (docs/released-code.md#f2): whole turns cut from the front.
 
 The released code cut its prompt text from the first ``>`` to the second while the prompt
 was over budget: the example's turns first (its last one included), then the episode's.

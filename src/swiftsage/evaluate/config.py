@@ -72,7 +72,7 @@ class EvalConfig:
 
 @dataclass
 class ExplorerConfig:
-    """The trajectory explorer: its failure-tag rules (README, "Trajectory explorer")."""
+    """The trajectory explorer: its failure-tag rules (docs/explorer.md#failure-tags)."""
 
     name: str = MISSING
     enabled: bool = MISSING

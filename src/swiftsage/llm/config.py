@@ -32,7 +32,7 @@ class BudgetConfig:
     """Stop the run once live (uncached) calls have spent this much; null: no limit."""
 
     max_tokens: int | None = None  # prompt + completion tokens
-    max_usd: float | None = None  # needs a priced model (see README)
+    max_usd: float | None = None  # needs a priced model (docs/llm.md#budget)
 
 
 @dataclass

@@ -1,4 +1,4 @@
-"""The released code's choices while it works through Sage's buffer (ORIGINAL_CODE.md D)."""
+"""The released code's choices while it works through Sage's buffer (docs/released-code.md#d)."""
 
 from __future__ import annotations
 

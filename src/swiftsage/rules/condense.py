@@ -1,4 +1,4 @@
-"""The released code's condensed histories for Sage's prompts (ORIGINAL_CODE.md C2.1-C2.3,
+"""The released code's condensed histories for Sage's prompts (docs/released-code.md#c2, C2.1–C2.3,
 C3.8): pure functions of the history lists (:class:`~swiftsage.rules.history.HistoryEntry`,
 the seed entry at index 0 included, as the released lists hold it)."""
 

@@ -1,4 +1,4 @@
-"""The released code's history cleaning (``clean_history``, ORIGINAL_CODE.md B5.1 and C3.8).
+"""The released code's history cleaning (``clean_history``, docs/released-code.md#b5 and #c3).
 
 The released code rewrites its history lists in place every time it cleans them, so a
 rewrite persists into every later use [Q-6]. :func:`clean_history` returns the rewritten

@@ -1,4 +1,4 @@
-"""The released code's ``clean_look`` (ORIGINAL_CODE.md C5, EU:61-86): a room description
+"""The released code's ``clean_look`` (docs/released-code.md#c5, EU:61-86): a room description
 as Sage's prompts show it, in its full or lite version."""
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""The released code's repair of a proposed action (``try_to_replace``, ORIGINAL_CODE.md B9).
+"""The released code's repair of a proposed action (``try_to_replace``, docs/released-code.md#b9).
 
 Every rule in the released order, quirks included [Q-11]: each is a rewrite of strings,
 checked for membership with ``valid`` (the caller's V test).

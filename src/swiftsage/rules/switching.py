@@ -1,4 +1,4 @@
-"""The released code's decisions between Swift and Sage (ORIGINAL_CODE.md B3, B7, B8, B11–B14).
+"""The released code's decisions between Swift and Sage (docs/released-code.md#b3, B7, B8, B11–B14).
 
 Pure functions of the episode's counters, lists and strings. ``rules`` is the
 ``switch.original`` config (:class:`swiftsage.agents.config.OriginalSwitchConfig`);

@@ -1,9 +1,10 @@
-"""The released code's filtered valid actions (``getFilteredValidActions``, ORIGINAL_CODE.md B1).
+"""The released code's filtered valid actions (docs/released-code.md#b1).
 
-The list is what the released agent means by "valid" everywhere (V): the simulator's
-action-object combinations with doors to every room and two waits added, focus on the
-agent, the air or a room removed, ``focus on X``/``examine X`` kept only when X shares a
-word with the task (unless the task is exempt) and close-door actions removed.
+The list (``getFilteredValidActions`` there) is what the released agent means by "valid"
+everywhere (V): the simulator's action-object combinations with doors to every room and
+two waits added, focus on the agent, the air or a room removed, ``focus on X``/``examine X``
+kept only when X shares a word with the task (unless the task is exempt) and close-door
+actions removed.
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """ScienceWorld's own wording, read the way the released SwiftSage code reads it.
 
 Pure functions of simulator text, shared by the ``original`` rules of the agent and of
-Sage's prompts. Each follows ORIGINAL_CODE.md (section and quirk ids cited), quirks
+Sage's prompts. Each follows docs/released-code.md (rule and quirk ids cited), quirks
 included: they are what the paper's numbers were measured with.
 """
 

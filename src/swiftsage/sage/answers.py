@@ -1,4 +1,4 @@
-"""The released code's reading of a grounding answer (ORIGINAL_CODE.md C6, EU:533-570).
+"""The released code's reading of a grounding answer (docs/released-code.md#c6, EU:533-570).
 
 Only the first lines are read [Q-20]; a ``repeat`` line repeats the last actions, and the
 observations the LLM guessed are repeated three at a time [Q-21]; an action is the text

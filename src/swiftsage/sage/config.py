@@ -56,7 +56,7 @@ class DemoConfig:
     """Few-shot demonstrations: oracle trajectories of the task type (train split only).
 
     ``single``: tasks given one demonstration whatever ``count`` says (``original``: the
-    four tasks the released demonstrations cover once, ORIGINAL_CODE.md C4).
+    four tasks the released demonstrations cover once, docs/released-code.md#c4).
     """
 
     count: int = 1  # demonstrations per prompt (0: none)
@@ -78,7 +78,7 @@ class Replacement:
 
 @dataclass
 class LookConfig:
-    """``clean_look`` (ORIGINAL_CODE.md C5): a room description for the prompts."""
+    """``clean_look`` (docs/released-code.md#c5): a room description for the prompts."""
 
     cut_at: str = "You also see:"  # C5.1: everything from here on goes (the doors)
     container_marker: str = "In it, you see:"  # C5.3: such lines stay in full mode only
@@ -163,7 +163,7 @@ class SelectConfig:
 
 @dataclass
 class OriginalConfig:
-    """The released code's prompt and parser rules (ORIGINAL_CODE.md C1–C9)."""
+    """The released code's prompt and parser rules (docs/released-code.md#c1 to #c9)."""
 
     look: LookConfig = field(default_factory=LookConfig)
     plan: PlanHistoryConfig = field(default_factory=PlanHistoryConfig)

@@ -60,7 +60,7 @@ class DemoBank(TaskDemos[Demo]):
 
 @dataclass(frozen=True)
 class DemoLine:
-    """A line of a demonstration with the released structure (ORIGINAL_CODE.md C4): a step
+    """A line of a demonstration with the released structure (docs/released-code.md#c4): a step
     (its room, formal call, ScienceWorld action and observation) or a note that the two
     steps above were done ``count`` more times."""
 

@@ -32,8 +32,8 @@ class SageState:
     steps: tuple[StepRecord, ...]
     look: str
     inventory: str
-    # what the agent tracks for prompts with the released code's structure (ORIGINAL_CODE.md
-    # C2, C3); prompts that do not use them ignore them
+    # what the agent tracks for prompts with the released code's structure (docs/released-code.md
+    # #c2, #c3); prompts that do not use them ignore them
     locations: tuple[str | None, ...] = ()  # the room each of ``steps`` was issued in
     room_looks: tuple[tuple[str, str], ...] = ()  # (room, its latest look), first visit first
     failed_messages: tuple[str, ...] = ()  # failures since Sage's last call, oldest first

@@ -1,6 +1,6 @@
 """Sage with the released code's prompt structure and parser (``style: original``).
 
-The planning prompt (ORIGINAL_CODE.md C2) shows demonstration 1 in natural text, the
+The planning prompt (docs/released-code.md#c2) shows demonstration 1 in natural text, the
 history condensed as the released code condenses it, the rooms seen before, the focus
 status, Swift's hint and the failed actions; the grounding prompt (C3) shows the
 demonstrations in formal syntax, the last formal history lines, the plan as advice and the

@@ -65,7 +65,7 @@ class ContextBuilder:
     def render(self, task: str, time: int, entries: Sequence[Any], look: str, inventory: str,
                places: Sequence[str]) -> str:  # fmt: skip
         """The context from a history the caller built (the released code's cleaned one,
-        ORIGINAL_CODE.md B5): no step filter; only the v4 format can write it."""
+        docs/released-code.md#b5): no step filter; only the v4 format can write it."""
         if not isinstance(self.formatter, V4Formatter):
             raise ConfigError(
                 f"switch=original writes Swift's input in the v4 format; data.format is "
