@@ -8,13 +8,13 @@ repos:
         entry: .venv/bin/ruff check
         language: system
         types: [python]
-        files: ^(src|recipes|tests|benchmarks)/|^run\.py$
+        files: ^(src|recipes|tests|benchmarks|examples)/|^run\.py$
       - id: ruff-format
         name: ruff format --check
         entry: .venv/bin/ruff format --check
         language: system
         types: [python]
-        files: ^(src|recipes|tests|benchmarks)/|^run\.py$
+        files: ^(src|recipes|tests|benchmarks|examples)/|^run\.py$
       - id: mypy
         name: mypy (src/)
         entry: .venv/bin/mypy

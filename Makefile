@@ -53,8 +53,8 @@ test-all: install  ## every test, the slow ones too
 	$(PY) -m pytest -q
 
 lint: install  ## ruff check and ruff format --check (settings in pyproject.toml)
-	$(VENV)/bin/ruff check src recipes tests benchmarks run.py
-	$(VENV)/bin/ruff format --check src recipes tests benchmarks run.py
+	$(VENV)/bin/ruff check src recipes tests benchmarks examples run.py
+	$(VENV)/bin/ruff format --check src recipes tests benchmarks examples run.py
 
 .PHONY: typecheck
 typecheck: install  ## mypy over src/ (settings in pyproject.toml)

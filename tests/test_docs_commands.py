@@ -84,3 +84,9 @@ def test_nothing_refers_to_a_path_outside_the_repository():
              and not {".git", ".venv", "site"} & set(p.relative_to(ROOT).parts)]  # fmt: skip
     found = [str(p.relative_to(ROOT)) for p in files if outside.search(p.read_text())]
     assert not found, found
+
+
+def test_the_readme_links_to_files_that_exist():
+    """The README is not part of the site (mkdocs checks the pages' links); its own links."""
+    links = re.findall(r"\]\(([^)#:]+)(?:#[\w-]+)?\)", (ROOT / README).read_text())
+    assert links and all((ROOT / link).exists() for link in links), links

@@ -16,7 +16,7 @@ from swiftsage.llm.backend import load_litellm
 litellm = load_litellm()
 
 
-class CannedAnswers(litellm.CustomLLM):  # type: ignore[misc]
+class CannedAnswers(litellm.CustomLLM):
     """The answer of the first ``answers`` key found in the last message, else ``default``."""
 
     def __init__(self, answers: Mapping[str, str], default: str) -> None:
