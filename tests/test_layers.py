@@ -27,6 +27,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("baselines",),  # the prompting baselines' parts
     ("agents",),  # policies that decide one action at a time
     ("evaluate",),  # the episode loop, records, results, reports
+    ("serve",),  # the worlds over HTTP (AgentGym's env-server API)
     # the schema registry: gathers every layer's config types for Hydra; only the
     # recipes, the entry point, tests and benchmarks import it
     ("config",),

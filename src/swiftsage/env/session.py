@@ -276,14 +276,17 @@ class ScienceWorldSession:
     @contextmanager
     def _jvm(self) -> Iterator[Any]:
         """The JVM view; a lost JVM surfaces as :class:`SimulatorDied`."""
-        from py4j.protocol import Py4JNetworkError
+        from py4j.protocol import Py4JError, Py4JNetworkError
 
         if self._gateway is None:
             raise SimulatorDied("the simulator session is closed")
         try:
             yield self._gateway.jvm
-        except Py4JNetworkError as err:
-            raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
+        except Py4JError as err:  # a call cut off by a dead JVM can be a plain Py4JError
+            lost = (err, err.__cause__, err.__context__)
+            if any(isinstance(e, Py4JNetworkError) for e in lost) or not self.alive:
+                raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
+            raise
 
     def _call(self, method: str, *args: object) -> Any:
         """Call a method of this world's simulator interface (its generator installed)."""

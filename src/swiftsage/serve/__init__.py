@@ -1,0 +1,1 @@
+"""ScienceWorld over HTTP: AgentGym's ``agentenv-sciworld`` API on our deterministic worlds."""
