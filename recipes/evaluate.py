@@ -23,7 +23,7 @@ if TYPE_CHECKING:
 
 # how results are computed and described, or which share of the run a process plays (every
 # shard of a run shares its folder), not how episodes are played
-NOT_IDENTITY_KEYS = ("source", "notes", "scoring", "metrics", "shard")
+NOT_IDENTITY_KEYS = ("source", "notes", "published", "scoring", "metrics", "shard")
 # protocol keys that leave a run's identity unchanged at these values (runs made before
 # the keys existed keep their folder)
 NEUTRAL_VALUES = {"episodes": {}, "step_limits": {}, "limit_moves": True}

@@ -11,7 +11,8 @@ source: "ETO (Song et al., 2024), eval_agent/data/sciworld test list and max_ste
 limit_moves: false   # ETO's max_steps bound the agent's turns
 notes: >-
   ETO's lists leave out 2-3, 9-x and 10-x, and its step limits (10 to 120) are shorter
-  than some gold paths.
+  than some gold paths. Its repository lists these 211 test pairs (and 194 dev pairs);
+  no list or count of 241 test items is in it.
 episodes:
   "1-1": [21, 22, 23, 24, 25, 26, 27, 28, 29]
   "1-2": [21, 22, 23, 24, 25, 26, 27, 28, 29]

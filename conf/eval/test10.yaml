@@ -28,6 +28,7 @@ notes: >-
   An episode ends when the task is done, at a fatal −100, or at the step limit. The gold
   paths of 1-2, 1-3 and 1-4 variations 24 and 25 (mercury) need 321 to 366 simulator
   moves, so with moves counted the oracle cannot finish them.
+published: []             # other harnesses' scores on this protocol: {model, score, source}
 scoring:
   episode: lenient         # the paper's: the last non-negative score (strict: 0 after −100)
   overall: all             # mean over all tasks; `positive`: tasks > 0 only (released, Q-27)

@@ -47,6 +47,15 @@ class MetricsConfig:
 
 
 @dataclass
+class PublishedRow:
+    """A score another harness published for this protocol, printed beside ours."""
+
+    model: str = MISSING
+    score: float = MISSING
+    source: str = MISSING  # where it is printed (checked there)
+
+
+@dataclass
 class EvalConfig:
     """Which test variations to play and how (the paper: test split, first 10 per task)."""
 
@@ -65,6 +74,7 @@ class EvalConfig:
     plot: bool = MISSING
     source: str = MISSING
     notes: str = MISSING
+    published: list[PublishedRow] = MISSING
     scoring: ScoringConfig = field(default_factory=ScoringConfig)
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
     shard: str | None = MISSING

@@ -7,7 +7,7 @@ import os
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Any
+from typing import Any, NoReturn
 
 from omegaconf import OmegaConf
 
@@ -113,15 +113,21 @@ def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]
     if split not in ("train", "dev", "test"):
         raise ConfigError(f"unknown eval.split {split!r}; choose from train, dev, test")
     listed = protocol.episodes
+    if not listed and protocol.variations_per_task == 0:
+        _no_episodes(protocol)
     tasks = resolve_tasks(list(listed) if listed else protocol.tasks)
     jobs = [(t.task_id, t.task_id) for t in tasks]
     found = pool.map_unordered(describe_task, jobs)
     splits = {r.key: r.value for r in found if r.ok and r.value is not None}
-    if not listed:
+    if listed:
+        chosen = [(t.task_id, int(v))
+                  for t in sorted(tasks, key=lambda t: TASK_IDS.index(t.task_id))
+                  for v in listed[t.task_id]]  # fmt: skip
+    else:
         limit = protocol.variations_per_task
-        return [(t.task_id, v) for t in tasks for v in splits[t.task_id][split][:limit]]
-    chosen = [(t.task_id, int(v)) for t in sorted(tasks, key=lambda t: TASK_IDS.index(t.task_id))
-              for v in listed[t.task_id]]  # fmt: skip
+        chosen = [(t.task_id, v) for t in tasks for v in splits[t.task_id][split][:limit]]
+    if not chosen:
+        _no_episodes(protocol)
     outside = [e for e in chosen if e[1] not in splits[e[0]][split]]
     if outside:
         raise ConfigError(
@@ -129,6 +135,13 @@ def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]
             f"{split} split, e.g. {outside[:5]}"
         )
     return chosen
+
+
+def _no_episodes(protocol: EvalConfig) -> NoReturn:
+    raise ConfigError(
+        f"eval={protocol.name} selects no episodes: list them with "
+        f"'++eval.episodes={{TASK: [VARIATION, ...]}}' (see conf/eval/{protocol.name}.yaml)"
+    )
 
 
 def protocol_card(e: EvalConfig, episodes: list[tuple[str, int]]) -> str:
@@ -187,7 +200,7 @@ def evaluate_agent(
         bootstrap=bootstrap_from(protocol),
     )
     oracle = records if agent.name == "oracle" else _oracle_records(job.runs, settings, wanted)
-    notes = [oracle_note(episodes, oracle), provenance_line(versions)]
+    notes = [*published_note(protocol), oracle_note(episodes, oracle), provenance_line(versions)]
     limit = "per-task step limits" if protocol.step_limits else step_limit_of(protocol, agent)
     table = results_markdown(results, step_limit=limit, paper_row=agent.paper_row,
                              card=protocol_card(protocol, episodes), notes=notes)  # fmt: skip
@@ -213,6 +226,15 @@ def scoring_from(protocol: EvalConfig) -> Scoring:
 def bootstrap_from(protocol: EvalConfig) -> BootstrapSettings:
     m = protocol.metrics
     return BootstrapSettings(int(m.samples), float(m.confidence), int(m.seed))
+
+
+def published_note(protocol: EvalConfig) -> list[str]:
+    """The scores other harnesses published for this protocol (none: no line)."""
+    rows = protocol.published
+    if not rows:
+        return []
+    listed = "; ".join(f"{r.model} {r.score:g} ({r.source})" for r in rows)
+    return [f"Published on this protocol (their harness and agents, not rerun here): {listed}."]
 
 
 def oracle_note(episodes: list[tuple[str, int]], oracle: list[EpisodeRecord]) -> str:
