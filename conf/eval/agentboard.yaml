@@ -22,4 +22,6 @@ notes: >-
   expressions over observations, in test.jsonl) matched so far, and success means all of
   them matched. Our records keep every observation, so the progress rate is a function of
   them, but the labels are not in the repository, so it is not computed here; Score and
-  Success are ScienceWorld's. No published rows are printed for it.
+  Success are ScienceWorld's. No published rows are printed for it. How many
+  gold paths fit its limit depends on the items, so the oracle's check (agent=oracle, or
+  benchmarks/protocols.py) runs once they are listed.

@@ -32,7 +32,9 @@ notes: >-
   is above 0 (verl/agent_trainer/main_generation.py), not a share reaching 100. Our Score
   is the lenient score (a −100 counts as the last non-negative score; Strict: 0) and
   Success means 100. The published rows are from the AgentGym paper's table; the
-  repository does not print them, so they were not checked against a source here.
+  repository does not print them, so they were not checked against a source here. How many
+  gold paths fit its limit depends on the items, so the oracle's check (agent=oracle, or
+  benchmarks/protocols.py) runs once they are listed.
 published:
   - {model: "GPT-4-Turbo", score: 14.38, source: "AgentGym paper, SciWorld column (not in the repository; unchecked)"}
   - {model: "AgentEvol (Llama-2-7B)", score: 38.00, source: "AgentGym paper, SciWorld column (not in the repository; unchecked)"}

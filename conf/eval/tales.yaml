@@ -51,7 +51,10 @@ notes: >-
   and an episode that ends early (done, or a fatal −100) is restarted within the same 100
   steps (benchmark.py); this run plays one episode per game, so compare the published
   figures with the Max column, not the Score column. The published ScienceWorld figure is
-  the mean of that highest score over the 30 games, in %.
+  the mean of that highest score over the 30 games, in %. The simulator's gold paths reach
+  100 within the 100 actions on 26 of the 30 games; those of 9-2 (111 actions), 9-3 (192),
+  10-1 (148) and 10-2 (145) stop at 40, 40, 33 and 34 (benchmarks/protocols.py), so the
+  gold path played once averages 91.6.
 published:
   - {model: "o3 (medium)", score: 93.0, source: "tale-suite docs/website/_includes/table.md, line 16, Scienceworld column"}
   - {model: "claude-3.7-sonnet", score: 72.4, source: "same table, line 52"}

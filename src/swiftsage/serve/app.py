@@ -80,6 +80,7 @@ def make_app(host: WorldHost, *, token: str | None = None, sweep_every_s: float 
         if scheme.lower() != "bearer" or not secrets.compare_digest(given.encode(), token.encode()):
             raise WorldError(401, "missing or wrong bearer token (send Authorization: Bearer …)")
 
+    # every endpoint is async: the worlds' state lives on the event loop, unlocked
     app = FastAPI(title="swiftsage ScienceWorld (AgentGym API)", lifespan=lifespan,
                   dependencies=[Depends(authorised)])  # fmt: skip
 
@@ -97,11 +98,11 @@ def make_app(host: WorldHost, *, token: str | None = None, sweep_every_s: float 
         return _error(500, f"internal error: {type(err).__name__}: {err}")
 
     @app.get("/")
-    def hello() -> str:
+    async def hello() -> str:
         return "This is environment ScienceWorld."
 
     @app.post("/create")
-    def create() -> dict[str, int]:
+    async def create() -> dict[str, int]:
         return {"id": host.create().id}
 
     @app.post("/reset")
@@ -122,16 +123,16 @@ def make_app(host: WorldHost, *, token: str | None = None, sweep_every_s: float 
         return {**answer, "info": {"score": answer["score"], "moves": answer["moves"]}}
 
     @app.post("/close")
-    def close(body: CloseRequestBody) -> bool:
+    async def close(body: CloseRequestBody) -> bool:
         host.close_world(body.id)
         return True
 
     @app.get("/observation")
-    def observation(id: int) -> str:
+    async def observation(id: int) -> str:
         return str(host.get(id).info["observation"])
 
     @app.get("/detail")
-    def detail(id: int) -> dict[str, Any]:
+    async def detail(id: int) -> dict[str, Any]:
         return {k: v for k, v in host.get(id).info.items() if k != "moves"}
 
     for query in ("action_hint", "goals", "task_description", "object_tree", "state"):

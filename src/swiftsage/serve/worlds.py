@@ -102,7 +102,12 @@ class PoolThread:
                 else:
                     self._submit(call, running)
             if running:
-                finished = self.pool.gather(wake=self._wake_read)
+                try:
+                    finished = self.pool.gather(wake=self._wake_read)
+                except Exception as err:  # e.g. a replacement worker failed to start
+                    log.error("the simulator pool failed: %s", err)
+                    self._fail_all(running, waiting, f"error: the simulator pool failed: {err}")
+                    continue
             else:
                 select.select([self._wake_read], [], [], 5.0)
                 finished = []
@@ -111,12 +116,29 @@ class PoolThread:
             for slot, result in finished:
                 done = running.pop(slot)
                 done.loop.call_soon_threadsafe(_settle, done.future, result)
-                if waiting.get(slot):
+                while waiting.get(slot) and slot not in running:
                     self._submit(waiting[slot].popleft(), running)
 
+    @staticmethod
+    def _fail_all(running: dict[int, _Call], waiting: dict[int, deque[_Call]], error: str) -> None:
+        """Answer every call in flight or waiting with ``error``."""
+        calls = [*running.values(), *(c for queue_ in waiting.values() for c in queue_)]
+        running.clear()
+        waiting.clear()
+        for call in calls:
+            failed: JobResult = JobResult(call.slot, None, error, 1)
+            call.loop.call_soon_threadsafe(_settle, call.future, failed)
+
     def _submit(self, call: _Call, running: dict[int, _Call]) -> None:
+        try:
+            self.pool.submit(call.slot, call.slot, call.fn, call.payload)
+        except Exception as err:  # a pool left broken by a failed restart
+            failed: JobResult = JobResult(
+                call.slot, None, f"error: the simulator pool failed: {err}", 1
+            )
+            call.loop.call_soon_threadsafe(_settle, call.future, failed)
+            return
         running[call.slot] = call
-        self.pool.submit(call.slot, call.slot, call.fn, call.payload)
 
 
 def _settle(future: asyncio.Future, result: JobResult) -> None:
