@@ -35,6 +35,7 @@ nav:
       - Concurrency, sharding and SLURM: concurrency.md
       - The trajectory explorer: explorer.md
       - Bundles and verification: bundles.md
+      - Other harnesses' protocols and the env server: serve-and-protocols.md
   - Tutorials:
       - Add an agent: tutorials/add-agent.md
       - Add an LLM provider or local server: tutorials/add-llm.md
