@@ -146,3 +146,16 @@ def trained_tiny_swift(compose_cfg, prepared_tiny, tmp_path_factory):
 def tiny_stack(prepared_tiny, trained_tiny_swift) -> list[str]:
     """Overrides that select ``prepared_tiny`` and the Swift of ``trained_tiny_swift``."""
     return [*TINY_SWIFT, f"paths.artifacts={prepared_tiny}"]
+
+
+@pytest.fixture(scope="session")
+def oracle_test_run(compose_cfg, tmp_path_factory):
+    """The runner's oracle on the first test variation of 4-2 (``eval=smoke``, one JVM):
+    the ``EvalRun`` of its folder under a fresh outputs folder."""
+    from recipes.evaluate import evaluate
+
+    out = tmp_path_factory.mktemp("oracle-outputs")
+    cfg = compose_cfg("recipe=evaluate", "agent=oracle", "eval=smoke", "eval.tasks=[4-2]",
+                      "eval.variations_per_task=1", "env.num_workers=1", "logger=none",
+                      f"paths.outputs={out}", "progress=false")  # fmt: skip
+    return evaluate(cfg, out / "hydra")

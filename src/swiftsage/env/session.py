@@ -36,6 +36,7 @@ logging.getLogger("py4j").setLevel(logging.CRITICAL)  # lost JVMs are reported a
 
 AMBIGUITY_PREFIX = "Ambiguous request"
 _ROOM_PATTERN = re.compile(r"This (?:room|outside location) is called the (.+?)\.")
+SPLITS = ("train", "dev", "test")  # the simulator's variation splits
 # The simulator's simplification labels (``easy`` is a preset of four of them).
 SIMPLIFICATIONS = (
     "teleportAction",
@@ -411,7 +412,7 @@ class ScienceWorldSession:
             "test": "getVariationsTest",
         }
         if split not in getters:
-            raise ConfigError(f"unknown split {split!r}; choose from train, dev, test")
+            raise ConfigError(f"unknown split {split!r}; choose from {', '.join(SPLITS)}")
         self._require_episode()
         return [int(v) for v in self._call(getters[split])]
 
