@@ -176,6 +176,20 @@ def evaluate_agent(
                                            save_dir=folder)  # fmt: skip
         summary, episodes = _play(job, settings, make_agent, policy, records_path, shard,
                                   tracker)  # fmt: skip
+    return conclude_run(job, settings, episodes, summary, versions, tracker)
+
+
+def conclude_run(
+    job: EvalJob,
+    settings: EvalSettings,
+    episodes: list[tuple[str, int]],
+    summary: RunSummary,
+    versions: dict[str, str],
+    tracker: WandbTracker | None = None,
+) -> EvalRun:
+    """Results, plots, tracking and the explorer over the run folder's records of
+    ``episodes`` (every shard's), once they are played."""
+    protocol, agent, folder, digest = job.protocol, job.agent, job.folder, job.digest
     wanted = {(*e, agent.name, digest) for e in episodes}
     outcomes = [r for r in RunRecords(folder).outcomes() if r.key in wanted]
     records = [r for r in outcomes if r.status == "finished"]
@@ -200,7 +214,7 @@ def evaluate_agent(
             runs["oracle"] = oracle
         plot = plot_trajectories(runs, folder / "trajectories.png")
     if tracker is not None:
-        tracker.finish(results, records, plot, records_path)
+        tracker.finish(results, records, plot, folder / Shard.parse(protocol.shard).log_name)
     if job.explorer.enabled:
         write_explorer(folder, job.explorer, oracle_runs(job.runs))
     return EvalRun(folder, summary, results, table, plot)
