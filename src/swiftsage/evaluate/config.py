@@ -1,8 +1,9 @@
-"""The ``eval/`` and ``explorer/`` config groups' schemas: the protocol and the explorer.
+"""The ``eval/``, ``explorer/`` and ``export/`` config groups' schemas: the protocol, the
+explorer and the chat-format export.
 
 The values and their meaning are in ``conf/eval/test10.yaml`` (the other protocols start
-from it) and ``conf/explorer/default.yaml``; a misspelt key or a value of the wrong type
-fails when the config is composed.
+from it), ``conf/explorer/default.yaml`` and ``conf/export/default.yaml``; a misspelt key
+or a value of the wrong type fails when the config is composed.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from enum import StrEnum
 
 from omegaconf import MISSING
 
+from swiftsage.data.chat import ChatFormat
 from swiftsage.tasks import TASK_IDS
 
 
@@ -82,3 +84,15 @@ class ExplorerConfig:
     invalid_phrases: list[str] = MISSING
     budget_phrases: list[str] = MISSING
     module_colours: dict[str, str] = MISSING
+
+
+@dataclass
+class ExportConfig:
+    """What ``recipe=export`` writes: which episodes, in which chat formats, which splits."""
+
+    name: str = MISSING
+    formats: list[ChatFormat] = MISSING
+    oracle: bool = MISSING
+    runs: list[str] = MISSING
+    splits: list[str] = MISSING
+    out: str | None = MISSING
