@@ -7,7 +7,9 @@ from pathlib import Path
 import pexpect
 import pytest
 
+from recipes.bundle import bundle_run
 from recipes.play import play
+from swiftsage.agents.factory import agent_factory
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import RunRecords
 from swiftsage.tasks import get_task
@@ -70,6 +72,7 @@ def test_a_person_plays_the_gold_path_to_100_with_undo(session, tmp_path):
     assert {s.module for s in record.steps} == {"human"}
     assert (folder / "explorer.html").exists() and (folder / "config.yaml").exists()
     assert "| 4-2 |" in (folder / "results.md").read_text()
+    assert bundle_run(folder, tmp_path / "bundle.tar.gz").episodes == 1
 
 
 def test_play_refuses_a_protocol_of_several_tasks(compose_cfg, tmp_path):
@@ -77,3 +80,10 @@ def test_play_refuses_a_protocol_of_several_tasks(compose_cfg, tmp_path):
                       f"paths.outputs={tmp_path}")  # fmt: skip
     with pytest.raises(ConfigError, match=r"plays one task, eval/ names 2: choose it with"):
         play(cfg, tmp_path / "hydra")
+
+
+def test_the_evaluation_runner_refuses_agent_human(compose_run):
+    human = compose_run("recipe=evaluate", "agent=human").agent
+    make_agent = agent_factory(human, {})
+    with pytest.raises(ConfigError, match="agent=human is a person at a terminal: play with"):
+        make_agent()
