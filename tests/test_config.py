@@ -9,7 +9,7 @@ from omegaconf import DictConfig, OmegaConf
 from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
-from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.evaluate.config import EvalConfig, ExplorerConfig, ExportConfig
 from swiftsage.swift.config import ModelConfig
 
 CONF = Path(__file__).resolve().parents[1] / "conf"
@@ -166,7 +166,7 @@ SCHEMA_DEFAULTS = {DataConfig: ["tasks"], EvalConfig: ["tasks"], SwitchConfig: [
 @pytest.mark.parametrize(
     "schema",
     [EnvConfig, DataConfig, ModelConfig, EvalConfig, SwitchConfig, ExplorerConfig,
-     *AGENT_SCHEMAS.values()],
+     ExportConfig, *AGENT_SCHEMAS.values()],
 )  # fmt: skip
 def test_a_value_the_yaml_sets_is_not_in_the_schema_too(schema):
     assert held_values(OmegaConf.structured(schema)) == SCHEMA_DEFAULTS.get(schema, [])
