@@ -35,6 +35,6 @@ def export(cfg: DictConfig, output_dir: Path) -> ExportReport:
     sources = ExportSources(trajectories, runs, tuple(run.data.tasks))
     episodes = gather(sources, run.env, run.trajectories)
     out = Path(settings.out) if settings.out else output_dir
-    report = write_export(episodes, settings.formats, settings.splits, out)
+    report = write_export(episodes, settings.formats, settings.splits, out, progress=run.progress)
     print(f"\nExported {report.summary(settings.formats)}")
     return report

@@ -147,10 +147,14 @@ def _from_run(folder: Path, records: list[EpisodeRecord], simplifications: str,
 
 def write_export(
     episodes: Sequence[ChatEpisode], formats: Sequence[ChatFormat], splits: Sequence[str],
-    out: Path,
+    out: Path, *, progress: bool = True,
 ) -> ExportReport:  # fmt: skip
     """Write the episodes of ``splits`` in every format under ``out``."""
+    import datasets
     from datasets import Dataset, DatasetDict
+
+    if not progress:
+        datasets.disable_progress_bars()
 
     unknown = [s for s in splits if s not in SPLITS]
     if unknown:
