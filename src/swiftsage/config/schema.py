@@ -22,7 +22,7 @@ from swiftsage.baselines.config import (
 )
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
-from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.evaluate.config import EvalConfig, ExplorerConfig, ExportConfig
 from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.serve.config import ServeConfig
@@ -39,6 +39,7 @@ def register_schemas() -> None:
     store.store(group="switch", name="schema", node=SwitchConfig)
     store.store(group="explorer", name="schema", node=ExplorerConfig)
     store.store(group="serve", name="schema", node=ServeConfig)
+    store.store(group="export", name="schema", node=ExportConfig)
     store.store(group="llm", name="schema", node=LLMConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
