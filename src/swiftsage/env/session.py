@@ -173,6 +173,19 @@ def _scala_object(jvm: Any, class_name: str) -> Any:
     return jvm.java.lang.Class.forName(class_name).getField("MODULE$").get(None)
 
 
+def _chain(err: BaseException) -> Iterator[BaseException]:
+    """``err`` and every exception it was raised from or while handling, once each."""
+    seen: set[int] = set()
+    todo: list[BaseException] = [err]
+    while todo:
+        current = todo.pop()
+        if id(current) in seen:
+            continue
+        seen.add(id(current))
+        yield current
+        todo += [e for e in (current.__cause__, current.__context__) if e is not None]
+
+
 class ScienceWorldSession:
     """One simulated world, on its own JVM or (``host``) on another session's JVM.
 
@@ -284,8 +297,7 @@ class ScienceWorldSession:
         try:
             yield self._gateway.jvm
         except Py4JError as err:  # a call cut off by a dead JVM can be a plain Py4JError
-            lost = (err, err.__cause__, err.__context__)
-            if any(isinstance(e, Py4JNetworkError) for e in lost) or not self.alive:
+            if any(isinstance(e, Py4JNetworkError) for e in _chain(err)) or not self.alive:
                 raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
             raise
 
