@@ -117,7 +117,7 @@ def main() -> None:
 
     dev = load_from_disk(str(data_dir / "dataset"))["dev"]
     contexts = list(dev["input"][:: max(1, len(dev) // 16)][:16])
-    policy = SwiftPolicy(
+    policy = SwiftPolicy.on_torch(
         module.model, tokenizer, ContextBuilder.from_data_config(cfg.data),
         max_source_length=cfg.model.max_source_length, batch_size=8, device=args.device,
     )  # fmt: skip

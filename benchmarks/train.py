@@ -111,7 +111,7 @@ def train_run(
     if group:
         dev = load_from_disk(str(data_dir / "dataset"))["dev"]
         contexts = list(dev["input"][:: max(1, len(dev) // 16)][:16])  # all tasks, all lengths
-        policy = SwiftPolicy(
+        policy = SwiftPolicy.on_torch(
             module.model,
             tokenizer,
             ContextBuilder.from_data_config(cfg.data),
@@ -119,7 +119,7 @@ def train_run(
             batch_size=8,
             device="cpu",
         )
-        result.update(propose_latency(policy, contexts), beams=policy.num_beams)
+        result.update(propose_latency(policy, module.model, contexts), beams=policy.num_beams)
     return result
 
 
@@ -135,7 +135,7 @@ def per_context_ms(run: Any, contexts: list[str], batch: int, repeats: int = 3) 
 
 
 @torch.inference_mode()
-def propose_latency(policy: SwiftPolicy, contexts: list[str]) -> dict[str, float]:
+def propose_latency(policy: SwiftPolicy, model: Any, contexts: list[str]) -> dict[str, float]:
     """Per context at batch 1 and 8, with 1 and all torch threads: ``propose``, the same
     beams from ``transformers``' ``generate``, and the encoder alone (the floor per context).
     """
@@ -143,11 +143,11 @@ def propose_latency(policy: SwiftPolicy, contexts: list[str]) -> dict[str, float
 
     def generate(chunk: list[str]) -> None:
         inputs = policy.tokenizer(chunk, padding=True, return_tensors="pt")
-        policy.model.generate(**inputs, num_beams=beams, num_return_sequences=beams,
+        model.generate(**inputs, num_beams=beams, num_return_sequences=beams,
                               max_new_tokens=policy.max_new_tokens, min_new_tokens=1)  # fmt: skip
 
     def encode(chunk: list[str]) -> None:
-        policy.model.get_encoder()(**policy.tokenizer(chunk, return_tensors="pt"))
+        model.get_encoder()(**policy.tokenizer(chunk, return_tensors="pt"))
 
     figures, threads = {}, torch.get_num_threads()
     for count in sorted({1, os.cpu_count() or 1}):

@@ -40,6 +40,18 @@ def eval_identity(eval_cfg: DictConfig) -> dict:
     }
 
 
+def swift_identity(model_cfg: DictConfig) -> dict:
+    """The ``model`` settings that change Swift's candidates. The runtime is left out for
+    torch (runs made before it existed keep their folder); a CTranslate2 run is its own
+    run, named by its compute type: quantised weights can rank candidates differently.
+    How many threads compute them does not change what is played."""
+    settings = OmegaConf.to_container(model_cfg, resolve=True, enum_to_str=True)
+    runtime, ct2 = settings.pop("runtime"), settings.pop("ct2")
+    if runtime != "torch":
+        settings["runtime"] = {"engine": runtime, "compute_type": ct2["compute_type"]}
+    return settings
+
+
 def run_identity(cfg: DictConfig) -> dict:
     """What makes two evaluation runs the same run (it names the run's folder)."""
     identity = {
@@ -49,7 +61,7 @@ def run_identity(cfg: DictConfig) -> dict:
     }
     if cfg.agent.uses_swift:
         identity["swift"] = {
-            "model": OmegaConf.to_container(cfg.model, resolve=True),
+            "model": swift_identity(cfg.model),
             "data": OmegaConf.to_container(cfg.data, resolve=True, enum_to_str=True),
         }
     if cfg.agent.uses_llm:
@@ -67,7 +79,7 @@ def make_agents(run: RunConfig) -> tuple[Callable[[], Agent], SwiftPolicy | None
         return agent_factory(run.agent, parts), None
     from swiftsage.swift.policy import load_policy
 
-    policy = load_policy(run.model, run.data, run.swift)
+    policy = load_policy(run.model, run.data, run.swift, force=run.force)
     return agent_factory(run.agent, parts, policy.contexts), policy
 
 

@@ -7,6 +7,7 @@ from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.swift.artifact import MissingArtifactError
 from swiftsage.swift.backbone import ModelLoadError
+from swiftsage.swift.engine import TorchEngine
 from swiftsage.swift.policy import SwiftPolicy, load_policy
 
 
@@ -21,7 +22,7 @@ def trained(trained_tiny_swift):
 def test_propose_returns_k_distinct_non_empty_candidates_per_context(trained):
     _, path, contexts = trained
     policy = SwiftPolicy.from_artifact(path, data_format="v4", k=10)
-    assert policy.device.type == "cpu"
+    assert isinstance(policy.engine, TorchEngine) and policy.engine.device.type == "cpu"
     ranked = policy.propose(contexts[:4])
     assert len(ranked) == 4
     for candidates in ranked:

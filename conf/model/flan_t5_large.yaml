@@ -37,3 +37,8 @@ generation:
   num_return_sequences: 5  # candidates per context (propose's default k)
   max_new_tokens: 16
   batch_size: 16           # contexts per beam search
+runtime: torch             # propose's engine: torch, or ctranslate2 (a converted copy of
+                           # the same weights, converted once per compute type; see docs)
+ct2:
+  compute_type: default    # default (float32 as converted), int8, int8_float16, float16, float32
+  intra_threads: 0         # CTranslate2's threads per beam search (0: its choice)

@@ -47,3 +47,7 @@ generation:
   max_new_tokens: 16
   batch_size: 8            # contexts per beam search; on 2 CPU cores batch 8 ran 1.5-2x
                            # the contexts/s of batch 1 (benchmarks/train.py)
+runtime: torch
+ct2:
+  compute_type: default
+  intra_threads: 1         # as model.train.num_threads: next to simulators, 1 thread is faster

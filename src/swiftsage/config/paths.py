@@ -23,7 +23,7 @@ from swiftsage.swift.config import ModelConfig
 from swiftsage.tasks import resolve_tasks
 
 # model.* settings that do not change the trained weights
-_UNHASHED_MODEL_KEYS = ("name", "generation")
+_UNHASHED_MODEL_KEYS = ("name", "generation", "runtime", "ct2")
 _UNHASHED_TRAIN_KEYS = ("batch_size", "eval_batch_size", "num_workers", "num_threads")
 _HASHED_TRAINER_KEYS = ("max_steps", "gradient_clip_val", "gradient_clip_algorithm")
 

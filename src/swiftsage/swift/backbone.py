@@ -57,29 +57,46 @@ class Pretrained:
     ) -> tuple[PreTrainedModel, PreTrainedTokenizerBase]:
         return load_pretrained(self.name_or_path, revision=self.revision)
 
+    def load_tokenizer(self) -> PreTrainedTokenizerBase:
+        return load_pretrained_tokenizer(self.name_or_path, revision=self.revision)
+
 
 def load_pretrained(
     name_or_path: str | Path, *, revision: str | None = None
 ) -> tuple[PreTrainedModel, PreTrainedTokenizerBase]:
     """Model and tokenizer from ``name_or_path``, or a :class:`ModelLoadError` saying why not."""
+    tokenizer = load_pretrained_tokenizer(name_or_path, revision=revision)
     try:
-        tokenizer = AutoTokenizer.from_pretrained(str(name_or_path), revision=revision)
         model = AutoModelForSeq2SeqLM.from_pretrained(str(name_or_path), revision=revision)
     except (OSError, ValueError) as err:
-        offline = os.environ.get("HF_HUB_OFFLINE", "") not in ("", "0", "false", "False")
-        where = (
-            "the Hugging Face hub is switched off here (HF_HUB_OFFLINE=1) and the model is not "
-            "in the local cache"
-            if offline
-            else "it is neither a local folder nor reachable on the Hugging Face hub"
-        )
-        reason = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
-        raise ModelLoadError(
-            f"cannot load the model {str(name_or_path)!r}: {where} ({reason}). Download it "
-            f"where the hub is reachable (`hf download {name_or_path}`) and copy the cache, "
-            f"or use {OFFLINE_ALTERNATIVE}, which is built from scratch and needs no download"
-        ) from err
+        raise _load_error(name_or_path, err) from err
     return model, tokenizer
+
+
+def load_pretrained_tokenizer(
+    name_or_path: str | Path, *, revision: str | None = None
+) -> PreTrainedTokenizerBase:
+    """The tokenizer alone (a converted copy of the model needs no torch weights)."""
+    try:
+        return AutoTokenizer.from_pretrained(str(name_or_path), revision=revision)
+    except (OSError, ValueError) as err:
+        raise _load_error(name_or_path, err) from err
+
+
+def _load_error(name_or_path: str | Path, err: Exception) -> ModelLoadError:
+    offline = os.environ.get("HF_HUB_OFFLINE", "") not in ("", "0", "false", "False")
+    where = (
+        "the Hugging Face hub is switched off here (HF_HUB_OFFLINE=1) and the model is not "
+        "in the local cache"
+        if offline
+        else "it is neither a local folder nor reachable on the Hugging Face hub"
+    )
+    reason = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+    return ModelLoadError(
+        f"cannot load the model {str(name_or_path)!r}: {where} ({reason}). Download it "
+        f"where the hub is reachable (`hf download {name_or_path}`) and copy the cache, "
+        f"or use {OFFLINE_ALTERNATIVE}, which is built from scratch and needs no download"
+    )
 
 
 @dataclass(frozen=True)

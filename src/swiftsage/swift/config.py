@@ -1,4 +1,4 @@
-"""The ``model/`` config group's schema: Swift's network, its training and beam search.
+"""The ``model/`` config group's schema: Swift's network, its training, beam search and runtime.
 
 The values and their meaning are in ``conf/model/`` (``flan_t5_large`` and ``t5_tiny``;
 the others start from ``flan_t5_large``); a misspelt key or a value of the wrong type
@@ -8,6 +8,7 @@ fails when the config is composed.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from enum import StrEnum
 from typing import Any
 
 from omegaconf import MISSING
@@ -41,6 +42,31 @@ class GenerationConfig:
     batch_size: int = MISSING
 
 
+class SwiftRuntime(StrEnum):
+    """The engine that runs ``SwiftPolicy.propose``'s beam search."""
+
+    TORCH = "torch"  # the transformers model, in PyTorch
+    CTRANSLATE2 = "ctranslate2"  # a CTranslate2 copy converted from it (inference only)
+
+
+class ComputeType(StrEnum):
+    """CTranslate2's weight and compute types (``default``: as converted, float32)."""
+
+    DEFAULT = "default"
+    INT8 = "int8"
+    INT8_FLOAT16 = "int8_float16"
+    FLOAT16 = "float16"
+    FLOAT32 = "float32"
+
+
+@dataclass
+class CT2Config:
+    """The CTranslate2 runtime: the converted model's type and the threads it computes with."""
+
+    compute_type: ComputeType = MISSING
+    intra_threads: int = MISSING  # 0: CTranslate2's choice
+
+
 @dataclass
 class ModelConfig:
     """Swift: its network, whether it is trained here, training and beam search.
@@ -59,3 +85,5 @@ class ModelConfig:
     scheduler: Any = MISSING  # ``_partial_``: given the optimizer; null: none
     train: TrainConfig = MISSING
     generation: GenerationConfig = MISSING
+    runtime: SwiftRuntime = MISSING
+    ct2: CT2Config = MISSING

@@ -7,37 +7,39 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-import torch
 from hydra.utils import instantiate
 from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
 from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import ExecutedStep
 from swiftsage.errors import ConfigError
+from swiftsage.hashing import config_hash
 from swiftsage.swift.artifact import MissingArtifactError, check_trained_for, is_artifact, read_meta
-from swiftsage.swift.backbone import load_pretrained
-from swiftsage.swift.beam_search import beam_search
-from swiftsage.swift.config import ModelConfig
+from swiftsage.swift.backbone import Pretrained, load_pretrained, load_pretrained_tokenizer
+from swiftsage.swift.config import CT2Config, ModelConfig, SwiftRuntime
 from swiftsage.swift.context import ContextBuilder
-
-
-def pick_device(device: str = "auto") -> torch.device:
-    """``auto``: the first GPU when there is one, else the CPU."""
-    if device == "auto":
-        return torch.device("cuda" if torch.cuda.is_available() else "cpu")
-    return torch.device(device)
+from swiftsage.swift.ct2_convert import (
+    Loader,
+    artifact_fingerprint,
+    converted_dir,
+    ensure_converted,
+)
+from swiftsage.swift.ct2_engine import CT2Engine
+from swiftsage.swift.engine import BeamEngine, TorchEngine
 
 
 class SwiftPolicy:
-    """Beam search over a seq2seq model; ``propose`` batches contexts across episodes.
+    """Beam search by an engine; ``propose`` batches contexts across episodes.
 
     ``context`` builds an episode's input with the data's own formatter and step filter
-    (:class:`ContextBuilder`), so live inputs are byte-identical to training inputs.
+    (:class:`ContextBuilder`), so live inputs are byte-identical to training inputs. The
+    engine (:class:`TorchEngine`, or the CTranslate2 one) only runs the beam search: the
+    candidates, their order and the dropping of duplicates are decided here.
     """
 
     def __init__(
         self,
-        model: PreTrainedModel,
+        engine: BeamEngine,
         tokenizer: PreTrainedTokenizerBase,
         contexts: ContextBuilder,
         *,
@@ -46,11 +48,8 @@ class SwiftPolicy:
         max_new_tokens: int = 16,
         max_source_length: int = 1024,
         batch_size: int = 16,
-        device: str = "auto",
     ) -> None:
-        self.device = pick_device(device)
-        # transformers types PreTrainedModel.to with the unbound signature of Module.to
-        self.model = model.to(self.device).eval()  # type: ignore[arg-type]
+        self.engine = engine
         self.tokenizer = tokenizer
         self.contexts = contexts
         self.num_beams = num_beams
@@ -60,24 +59,52 @@ class SwiftPolicy:
         self.batch_size = batch_size
 
     @classmethod
+    def on_torch(
+        cls,
+        model: PreTrainedModel,
+        tokenizer: PreTrainedTokenizerBase,
+        contexts: ContextBuilder,
+        *,
+        device: str = "auto",
+        **settings: Any,
+    ) -> SwiftPolicy:
+        """The policy of a ``transformers`` model, searched in PyTorch on ``device``."""
+        return cls(TorchEngine(model, tokenizer.pad_token_id, device), tokenizer, contexts,
+                   **settings)  # fmt: skip
+
+    @classmethod
     def from_artifact(
         cls,
         path: Path,
         *,
         data_format: str | None = None,
         k: int | None = None,
+        runtime: SwiftRuntime = SwiftRuntime.TORCH,
+        ct2: CT2Config | None = None,
+        force: bool = False,
+        device: str = "auto",
         **settings: Any,
     ) -> SwiftPolicy:
-        """Load an exported Swift; with ``data_format``/``k`` refuse a checkpoint for other data."""
+        """Load an exported Swift; with ``data_format``/``k`` refuse a checkpoint for other data.
+
+        With ``runtime=ctranslate2`` it runs on the artifact's CTranslate2 copy (``ct2``
+        says which), converted the first time and again with ``force``.
+        """
         meta = read_meta(path)
         if data_format is not None or k is not None:
             meta.check_data(data_format or meta.data_format, k if k is not None else meta.k)
-        model, tokenizer = load_pretrained(Path(path))
         contexts = ContextBuilder.create(
             meta.data_format, meta.k, meta.drop_actions, meta.drop_action_prefixes
         )
         settings.setdefault("max_source_length", meta.max_source_length)
-        return cls(model, tokenizer, contexts, **settings)
+        if runtime is SwiftRuntime.TORCH:
+            model, tokenizer = load_pretrained(Path(path))
+            return cls.on_torch(model, tokenizer, contexts, device=device, **settings)
+        source = {"artifact": Path(path).name, "files": artifact_fingerprint(Path(path))}
+        tokenizer = load_pretrained_tokenizer(Path(path))
+        engine = _ct2_engine(Path(path), source, lambda: load_pretrained(Path(path)),
+                             _require(ct2), force, device)  # fmt: skip
+        return cls(engine, tokenizer, contexts, **settings)
 
     def context(
         self, task: str, executed: Sequence[ExecutedStep], look: str, inventory: str
@@ -85,15 +112,12 @@ class SwiftPolicy:
         """The input for the next action of an episode (see :class:`ContextBuilder`)."""
         return self.contexts(task, executed, look, inventory)
 
-    @torch.inference_mode()
     def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
         """Up to ``k`` distinct, non-empty actions per context, best first.
 
-        Beam search (:func:`beam_search`) keeps ``max(num_beams, k)`` beams and returns them
-        all; candidates that decode to the same text or to nothing are dropped, so a context
-        may get fewer than ``k``. Contexts are sorted by length and run ``batch_size`` at a
-        time. On a CPU each context is encoded on its own: there, attention over padding
-        costs more than a batched encoder saves.
+        Beam search keeps ``max(num_beams, k)`` beams and returns them all; candidates
+        that decode to the same text or to nothing are dropped, so a context may get fewer
+        than ``k``. Contexts are sorted by length and run ``batch_size`` at a time.
         """
         k = k or self.num_return_sequences
         beams = max(self.num_beams, k)
@@ -101,20 +125,11 @@ class SwiftPolicy:
         ranked: list[list[str]] = [[] for _ in contexts]
         for start in range(0, len(order), self.batch_size):
             chunk = order[start : start + self.batch_size]
-            inputs = self.tokenizer(
-                [contexts[i] for i in chunk],
-                padding=True,
-                truncation=True,
-                max_length=self.max_source_length,
-                return_tensors="pt",
-            ).to(self.device)
-            generations = beam_search(
-                self.model,
-                inputs["input_ids"],
-                inputs["attention_mask"],
-                num_beams=beams,
-                max_new_tokens=self.max_new_tokens,
-                encoder_batch_size=1 if self.device.type == "cpu" else None,
+            sources = self.tokenizer(
+                [contexts[i] for i in chunk], truncation=True, max_length=self.max_source_length
+            )["input_ids"]
+            generations = self.engine.search(
+                sources, num_beams=beams, max_new_tokens=self.max_new_tokens
             )
             for index, ids in zip(chunk, generations, strict=True):
                 texts = self.tokenizer.batch_decode(ids, skip_special_tokens=True)
@@ -123,13 +138,19 @@ class SwiftPolicy:
 
 
 def load_policy(
-    model_cfg: ModelConfig, data: DataConfig, artifact: Path, *, device: str = "auto"
+    model_cfg: ModelConfig,
+    data: DataConfig,
+    artifact: Path,
+    *,
+    device: str = "auto",
+    force: bool = False,
 ) -> SwiftPolicy:
     """The Swift ``model_cfg`` describes: the one trained here (exported to ``artifact``),
     or a released checkpoint (``model.backbone``, built with ``hydra.utils.instantiate``).
 
-    Inference settings come from ``model.generation``; the data format and K must be those
-    the checkpoint was trained for.
+    Inference settings come from ``model.generation``, the engine from ``model.runtime``
+    (a CTranslate2 copy is converted on first use, and again with ``force``); the data
+    format and K must be those the checkpoint was trained for.
     """
     generation = asdict(model_cfg.generation)
     if model_cfg.trainable:
@@ -140,8 +161,9 @@ def load_policy(
                 "other data/model/trainer overrides)"
             )
         return SwiftPolicy.from_artifact(
-            artifact, data_format=data.format, k=data.k, device=device, **generation
-        )
+            artifact, data_format=data.format, k=data.k, runtime=model_cfg.runtime,
+            ct2=model_cfg.ct2, force=force, device=device, **generation,
+        )  # fmt: skip
     trained_for = model_cfg.trained_for
     if trained_for is None:
         raise ConfigError(
@@ -149,15 +171,40 @@ def load_policy(
             "must say which data format and K it reads"
         )
     check_trained_for(trained_for.format, trained_for.k, data.format, data.k)
-    model, tokenizer = instantiate(model_cfg.backbone).load(None)
-    return SwiftPolicy(
-        model,
-        tokenizer,
-        ContextBuilder.from_data_config(data),
-        max_source_length=model_cfg.max_source_length,
-        device=device,
-        **generation,
-    )
+    backbone = instantiate(model_cfg.backbone)
+    contexts = ContextBuilder.from_data_config(data)
+    generation["max_source_length"] = model_cfg.max_source_length
+    if model_cfg.runtime is SwiftRuntime.TORCH:
+        model, tokenizer = backbone.load(None)
+        return SwiftPolicy.on_torch(model, tokenizer, contexts, device=device, **generation)
+    if not isinstance(backbone, Pretrained):
+        raise ConfigError(
+            f"model.runtime=ctranslate2 converts a released checkpoint given as "
+            f"{Pretrained.__module__}.Pretrained; model={model_cfg.name} has another "
+            "model.backbone: use model.runtime=torch"
+        )
+    # the released checkpoint's copy is named by the checkpoint, not by this run's data
+    source = {"released": backbone.name_or_path, "revision": backbone.revision}
+    named = Path(artifact).parent / f"released-{config_hash(source)}"
+    tokenizer = backbone.load_tokenizer()
+    engine = _ct2_engine(named, source, backbone.load, model_cfg.ct2, force, device)
+    return SwiftPolicy(engine, tokenizer, contexts, **generation)
+
+
+def _ct2_engine(
+    named: Path, source: dict[str, Any], load: Loader, ct2: CT2Config, force: bool, device: str
+) -> BeamEngine:
+    """The CTranslate2 engine of the checkpoint ``source`` describes, its copy next to
+    ``named`` (converted with ``load``'s model when missing, stale or ``force``d)."""
+    out = converted_dir(named, ct2.compute_type)
+    ensure_converted(out, ct2.compute_type, source, load, force=force)
+    return CT2Engine(out, ct2, device)
+
+
+def _require(ct2: CT2Config | None) -> CT2Config:
+    if ct2 is None:
+        raise ConfigError("runtime=ctranslate2 needs model.ct2 (compute_type, intra_threads)")
+    return ct2
 
 
 def _distinct(candidates: Sequence[str], k: int) -> list[str]:
