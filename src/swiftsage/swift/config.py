@@ -45,18 +45,18 @@ class GenerationConfig:
 class SwiftRuntime(StrEnum):
     """The engine that runs ``SwiftPolicy.propose``'s beam search."""
 
-    TORCH = "torch"  # the transformers model, in PyTorch
-    CTRANSLATE2 = "ctranslate2"  # a CTranslate2 copy converted from it (inference only)
+    torch = "torch"  # the transformers model, in PyTorch
+    ctranslate2 = "ctranslate2"  # a CTranslate2 copy converted from it (inference only)
 
 
 class ComputeType(StrEnum):
     """CTranslate2's weight and compute types (``default``: as converted, float32)."""
 
-    DEFAULT = "default"
-    INT8 = "int8"
-    INT8_FLOAT16 = "int8_float16"
-    FLOAT16 = "float16"
-    FLOAT32 = "float32"
+    default = "default"
+    int8 = "int8"
+    int8_float16 = "int8_float16"
+    float16 = "float16"
+    float32 = "float32"
 
 
 @dataclass

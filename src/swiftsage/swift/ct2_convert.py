@@ -103,7 +103,7 @@ def convert(
     with tempfile.TemporaryDirectory() as config_dir:
         model.config.save_pretrained(config_dir)  # the converter reads the architecture here
         converter = _InMemory(config_dir, model, tokenizer)
-        quantization = None if compute_type is ComputeType.DEFAULT else str(compute_type)
+        quantization = None if compute_type is ComputeType.default else str(compute_type)
         converter.convert(str(out), quantization=quantization, force=True)
     _unique_vocabulary(Path(out) / VOCABULARY_FILE)
     return Path(out)

@@ -107,10 +107,18 @@ class CT2Engine:
         self.vocabulary: list[str] = json.loads((Path(converted) / VOCABULARY_FILE).read_text())
         self.ids = {token: index for index, token in enumerate(self.vocabulary)}
         self.decoding: Decoding = read_decoding(converted)
+        self.contexts = self.cut_searches = 0  # contexts searched, and searched again cut short
 
     def search(
         self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int
     ) -> list[list[list[int]]]:
+        beams = self.scored_search(sources, num_beams=num_beams, max_new_tokens=max_new_tokens)
+        return [[list(h.ids) for h in ranked] for ranked in beams]
+
+    def scored_search(
+        self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int
+    ) -> list[list[Finished]]:
+        """:meth:`search`'s beams with their scores."""
         tokens = [[self.vocabulary[i] for i in ids] for ids in sources]
         finished = self._finished(tokens, num_beams, max_new_tokens)
         known: list[dict[int, float | None]] = [{} for _ in sources]
@@ -125,16 +133,18 @@ class CT2Engine:
             )
 
         stops = [torch_stop(i) for i in range(len(sources))]
+        self.contexts += len(sources)
         while pending := [i for i, s in enumerate(stops) if s.beams is None]:
             by_step: dict[int, list[int]] = defaultdict(list)
             for i in pending:
                 by_step[stops[i].check].append(i)
             for step, rows in by_step.items():  # one search cut at that step for its contexts
                 cut = self._finished([tokens[i] for i in rows], num_beams, step)
+                self.cut_searches += len(rows)
                 for i, hypotheses in zip(rows, cut, strict=True):
                     known[i][step] = self._open_best(hypotheses, step)
                     stops[i] = torch_stop(i)
-        return [[list(h.ids) for h in s.beams or []] for s in stops]
+        return [s.beams or [] for s in stops]
 
     def _finished(
         self, tokens: list[list[str]], num_beams: int, max_new_tokens: int

@@ -79,7 +79,7 @@ class SwiftPolicy:
         *,
         data_format: str | None = None,
         k: int | None = None,
-        runtime: SwiftRuntime = SwiftRuntime.TORCH,
+        runtime: SwiftRuntime = SwiftRuntime.torch,
         ct2: CT2Config | None = None,
         force: bool = False,
         device: str = "auto",
@@ -97,7 +97,7 @@ class SwiftPolicy:
             meta.data_format, meta.k, meta.drop_actions, meta.drop_action_prefixes
         )
         settings.setdefault("max_source_length", meta.max_source_length)
-        if runtime is SwiftRuntime.TORCH:
+        if runtime is SwiftRuntime.torch:
             model, tokenizer = load_pretrained(Path(path))
             return cls.on_torch(model, tokenizer, contexts, device=device, **settings)
         source = {"artifact": Path(path).name, "files": artifact_fingerprint(Path(path))}
@@ -174,7 +174,7 @@ def load_policy(
     backbone = instantiate(model_cfg.backbone)
     contexts = ContextBuilder.from_data_config(data)
     generation["max_source_length"] = model_cfg.max_source_length
-    if model_cfg.runtime is SwiftRuntime.TORCH:
+    if model_cfg.runtime is SwiftRuntime.torch:
         model, tokenizer = backbone.load(None)
         return SwiftPolicy.on_torch(model, tokenizer, contexts, device=device, **generation)
     if not isinstance(backbone, Pretrained):
