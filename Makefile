@@ -67,9 +67,11 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/baselines.py
 	$(PY) benchmarks/explorer.py
 	$(PY) benchmarks/validity.py
+	$(PY) benchmarks/swift_runtime.py
 
-bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
+bench-gpu: install  ## Swift on one GPU: training, propose; CTranslate2 float16 vs torch bf16
 	$(PY) benchmarks/gpu.py
+	$(PY) benchmarks/swift_runtime.py --device cuda --no-smoke
 
 clean:  ## remove caches (keeps artifacts/ and .venv)
 	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs
