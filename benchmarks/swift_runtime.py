@@ -53,14 +53,18 @@ SHAPES: dict[str, dict[str, Any]] = {
 }  # fmt: skip
 
 
-def build(shape: str, artifacts: str) -> tuple[Any, Any, list[str], Any]:
-    """The randomly initialised T5 of ``shape``, its tokenizer, dev contexts, the run config."""
+def build(shape: str, artifacts: str, *, model: bool = True) -> tuple[Any, Any, list[str], Any]:
+    """The randomly initialised T5 of ``shape`` (``None`` without ``model``), its tokenizer,
+    dev contexts, the run config."""
     run = compose_run("data=tiny", "model=t5_tiny", f"paths.artifacts={artifacts}",
                       "progress=false")  # fmt: skip
     prepare_run(run)
-    model, tokenizer = _scratch(run, shape)
+    if model:
+        network, tokenizer = _scratch(run, shape)
+    else:
+        network, tokenizer = None, _backbone(run).tokenizer(run.dataset)
     dev = load_from_disk(str(run.dataset / "dataset"))["dev"]
-    return model, tokenizer, list(dev["input"]), run
+    return network, tokenizer, list(dev["input"]), run
 
 
 def _scratch(run: Any, shape: str) -> tuple[Any, Any]:
@@ -88,16 +92,16 @@ def _backbone(run: Any) -> Any:
 def time_runtime(job: dict[str, Any]) -> dict[str, Any]:
     """Contexts/s of one runtime at each batch size, in this (fresh) process."""
     torch.set_num_threads(job["threads"])
-    model, tokenizer, contexts, run = build(job["shape"], job["artifacts"])
+    torch_runtime = job["runtime"] == "torch"  # the CTranslate2 process never builds it
+    model, tokenizer, contexts, run = build(job["shape"], job["artifacts"], model=torch_runtime)
     builder = ContextBuilder.from_data_config(run.data)
     settings = {"max_source_length": run.model.max_source_length}
     device = job["device"]
-    if job["runtime"] == "torch":
+    if torch_runtime:
         if device == "cuda":
             model = model.to(torch.bfloat16)
         policy = SwiftPolicy.on_torch(model, tokenizer, builder, device=device, **settings)
     else:
-        del model
         engine = CT2Engine(Path(job["converted"]), CT2Config(ComputeType(job["compute_type"]),
                                                              job["threads"]), device)  # fmt: skip
         policy = SwiftPolicy(engine, tokenizer, builder, **settings)
