@@ -68,9 +68,11 @@ bench: install  ## benchmarks (print their figures)
 	$(PY) benchmarks/baselines.py
 	$(PY) benchmarks/explorer.py
 	$(PY) benchmarks/validity.py
+	$(PY) benchmarks/swift_runtime.py
 
-bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
+bench-gpu: install  ## Swift on one GPU: training, propose; CTranslate2 float16 vs torch bf16
 	$(PY) benchmarks/gpu.py
+	$(PY) benchmarks/swift_runtime.py --device cuda --no-smoke
 
 docs: install  ## build the docs site into site/ (mkdocs build --strict: a broken link fails)
 	$(VENV)/bin/mkdocs build --strict --site-dir site

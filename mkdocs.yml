@@ -26,6 +26,7 @@ nav:
       - Data preparation and the v4 format: data.md
       - The ScienceWorld layer and validity: environment.md
       - "Swift: training and the released checkpoint": swift.md
+      - "Swift's runtimes: torch and CTranslate2": swift-runtime.md
       - "Sage: planning and grounding": sage.md
       - LLMs, keys, cache, budget and rate limits: llm.md
       - Agents and experiments: agents.md

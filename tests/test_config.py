@@ -7,6 +7,7 @@ from hydra.errors import ConfigCompositionException, MissingConfigException
 from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
+from swiftsage.config.run import RunConfig
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig, ExportConfig
@@ -170,3 +171,19 @@ SCHEMA_DEFAULTS = {DataConfig: ["tasks"], EvalConfig: ["tasks"], SwitchConfig: [
 )  # fmt: skip
 def test_a_value_the_yaml_sets_is_not_in_the_schema_too(schema):
     assert held_values(OmegaConf.structured(schema)) == SCHEMA_DEFAULTS.get(schema, [])
+
+
+def test_a_config_saved_before_keys_were_added_reads_at_their_old_values(compose_cfg):
+    saved = OmegaConf.to_container(
+        compose_cfg("agent=swiftsage", "switch=original"), resolve=True, enum_to_str=True
+    )
+    for node, key in [
+        (saved["agent"], "validity"), (saved["agent"]["build"], "validity"),
+        (saved["agent"]["build"]["switch"], "validity"), (saved["switch"], "validity"),
+        (saved["model"], "runtime"), (saved["model"], "ct2"), (saved["eval"], "published"),
+    ]:  # fmt: skip
+        del node[key]
+    run = RunConfig.of(OmegaConf.create(saved))
+    assert run.agent.validity == "accepted" and run.switch.validity == "accepted"
+    assert run.agent.build.validity == "accepted" and run.model.runtime == "torch"
+    assert run.eval.published == []

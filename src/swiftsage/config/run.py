@@ -33,17 +33,41 @@ T = TypeVar("T")
 PROMPT_SCHEMAS: tuple[type, ...] = (PromptConfig, SayCanPromptConfig, ReActPromptConfig)
 
 
+# keys the schemas gained after runs were saved, with the value those runs played at: a
+# saved config that lacks one (at any depth) gets it when it is read
+ADDED_KEYS: dict[str, Any] = {
+    "validity": "accepted",  # agent/, agent.build, switch/
+    "runtime": "torch",  # model/
+    "ct2": {"compute_type": "default", "intra_threads": 0},  # model/ (unused by torch)
+    "published": [],  # eval/
+}
+
+
+def _fill_added(node: DictConfig) -> None:
+    """Set every missing :data:`ADDED_KEYS` field of the structured ``node``, recursively."""
+    for key in map(str, node):
+        if OmegaConf.is_missing(node, key):
+            if key in ADDED_KEYS:
+                OmegaConf.update(node, key, ADDED_KEYS[key], merge=True)
+        elif isinstance(node[key], DictConfig):
+            _fill_added(node[key])
+
+
 def typed(node: DictConfig, schemas: Sequence[type[T]], group: str) -> T:
     """``node`` as its schema object. A composed node already has its schema; a saved
-    (plain) one is merged into the one of ``schemas`` whose fields are its keys."""
+    (plain) one is merged into the one of ``schemas`` whose fields are its keys (those of
+    :data:`ADDED_KEYS` it may lack)."""
     if OmegaConf.get_type(node) in schemas:
         return OmegaConf.to_object(node)  # type: ignore[return-value]
     keys = set(node)
     for schema in schemas:
-        if {f.name for f in fields(schema)} != keys:  # type: ignore[arg-type]
+        fields_of = {f.name for f in fields(schema)}  # type: ignore[arg-type]
+        if not keys <= fields_of or not fields_of - keys <= ADDED_KEYS.keys():
             continue
         try:
             merged = OmegaConf.merge(OmegaConf.structured(schema), node)
+            assert isinstance(merged, DictConfig)
+            _fill_added(merged)
             return OmegaConf.to_object(merged)  # type: ignore[return-value]
         except OmegaConfBaseException:
             continue
