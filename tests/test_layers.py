@@ -27,6 +27,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("baselines",),  # the prompting baselines' parts
     ("agents",),  # policies that decide one action at a time
     ("evaluate",),  # the episode loop, records, results, reports
+    ("improve",),  # the play → harvest → fine-tune loop over the evaluator and Swift
     # the schema registry: gathers every layer's config types for Hydra; only the
     # recipes, the entry point, tests and benchmarks import it
     ("config",),

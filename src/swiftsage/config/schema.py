@@ -23,6 +23,7 @@ from swiftsage.baselines.config import (
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.improve.config import ImproveConfig
 from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.swift.config import ModelConfig
@@ -37,6 +38,7 @@ def register_schemas() -> None:
     store.store(group="eval", name="schema", node=EvalConfig)
     store.store(group="switch", name="schema", node=SwitchConfig)
     store.store(group="explorer", name="schema", node=ExplorerConfig)
+    store.store(group="improve", name="schema", node=ImproveConfig)  # recipe=improve
     store.store(group="llm", name="schema", node=LLMConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
