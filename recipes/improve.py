@@ -42,6 +42,7 @@ from swiftsage.improve.harvest import (
 )
 from swiftsage.improve.mixing import MixedData, mix_dataset, oracle_pairs
 from swiftsage.improve.report import RoundRow, improve_markdown, log_rounds, plot_rounds, round_row
+from swiftsage.swift.config import TrainedFor
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.training import train_swift
 
@@ -97,7 +98,7 @@ def with_swift(cfg: DictConfig, round_index: int, artifact: Path) -> DictConfig:
     out.model.name = f"{cfg.model.name}_improve{round_index}"
     out.model.backbone = {"_target_": PRETRAINED, "name_or_path": str(artifact)}
     out.model.trainable = False
-    out.model.trained_for = {"format": str(cfg.data.format), "k": int(cfg.data.k)}
+    out.model.trained_for = TrainedFor(format=str(cfg.data.format), k=int(cfg.data.k))
     return out
 
 
