@@ -19,10 +19,10 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import run_records
 from swiftsage.evaluate.session import eval_settings
 from swiftsage.improve.config import HarvestConfig, MixConfig
+from swiftsage.improve.expert import GoldPathExpert, expert_path
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
 from swiftsage.improve.mixing import mix_dataset, oracle_pairs
 from swiftsage.improve.report import RoundRow, improve_markdown
-from swiftsage.improve.teacher import GoldPathExpert, expert_path
 from swiftsage.sage.memory import SageState
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.policy import SwiftPolicy

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from swiftsage.improve.teacher import GoldPathExpert
+from swiftsage.improve.expert import GoldPathExpert
 from swiftsage.llm.backend import load_litellm
 
 litellm = load_litellm()

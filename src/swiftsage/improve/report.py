@@ -135,7 +135,7 @@ def plot_rounds(rows: Sequence[RoundRow], path: Path) -> Path:
         highs = [getattr(r, f"{key}_high") for r in rows]
         axes[0].plot(x, values, marker="o", label=name, color=colour)
         if all(v is not None for v in (*lows, *highs)):
-            axes[0].fill_between(x, lows, highs, alpha=0.2, color=colour)  # type: ignore[arg-type]
+            axes[0].fill_between(x, lows, highs, alpha=0.2, color=colour)
     axes[0].set(title="Dev score and success (95% CI)", xlabel="round", ylim=(0, 100))
     axes[1].plot(x, [r.swift_share for r in rows], marker="o", label="Swift")
     axes[1].plot(x, [r.sage_share for r in rows], marker="o", label="Sage")
@@ -167,7 +167,7 @@ def log_rounds(logger: Mapping[str, Any], rows: Sequence[RoundRow], plot: Path, 
     for row in rows:
         metrics = {k: v for k, v in asdict(row).items() if k != "run" and v is not None}
         run.log({f"improve/{k}": v for k, v in metrics.items()}, step=row.round)
-    columns = [k for k in asdict(rows[0])] if rows else []
+    columns: list[str | int] = [k for k in asdict(rows[0])] if rows else []
     run.log({"improve/rounds": wandb.Table(columns=columns,
                                            data=[list(asdict(r).values()) for r in rows]),
              "improve/curves": wandb.Image(str(plot))})  # fmt: skip
