@@ -35,6 +35,7 @@ nav:
       - Evaluation protocols and metrics: evaluation.md
       - Concurrency, sharding and SLURM: concurrency.md
       - The trajectory explorer: explorer.md
+      - "Swift learns from Sage: recipe=improve": improve.md
       - Bundles and verification: bundles.md
       - "Interfaces: Gymnasium, human play, chat data": interfaces.md
       - Other harnesses' protocols and the env server: serve-and-protocols.md

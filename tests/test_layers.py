@@ -28,6 +28,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("agents",),  # policies that decide one action at a time
     ("evaluate",),  # the episode loop, records, results, reports
     ("serve",),  # the worlds over HTTP (AgentGym's env-server API)
+    ("improve",),  # the play → harvest → fine-tune loop over the evaluator and Swift
     # the schema registry: gathers every layer's config types for Hydra; only the
     # recipes, the entry point, tests and benchmarks import it
     ("config",),

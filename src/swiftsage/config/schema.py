@@ -23,6 +23,7 @@ from swiftsage.baselines.config import (
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig, ExportConfig
+from swiftsage.improve.config import ImproveConfig
 from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.serve.config import ServeConfig
@@ -40,6 +41,7 @@ def register_schemas() -> None:
     store.store(group="explorer", name="schema", node=ExplorerConfig)
     store.store(group="serve", name="schema", node=ServeConfig)
     store.store(group="export", name="schema", node=ExportConfig)
+    store.store(group="improve", name="schema", node=ImproveConfig)  # recipe=improve
     store.store(group="llm", name="schema", node=LLMConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
