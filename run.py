@@ -13,6 +13,7 @@ from omegaconf import DictConfig
 
 from swiftsage.config import register_schemas
 from swiftsage.errors import SwiftsageError
+from swiftsage.jsonl import kept_records
 
 register_schemas()
 
@@ -26,6 +27,12 @@ def main(cfg: DictConfig) -> Any:
     except SwiftsageError as err:
         print(f"error: {err}", file=sys.stderr)
         sys.exit(1)
+    except KeyboardInterrupt:  # every record written so far is on disk, fsynced
+        print(
+            f"\ninterrupted: {kept_records()} episodes kept; rerun the same command to resume",
+            file=sys.stderr,
+        )
+        sys.exit(130)
 
 
 if __name__ == "__main__":

@@ -3,12 +3,15 @@
 
 from __future__ import annotations
 
+import logging
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
 
 from swiftsage import jsonl
+
+log = logging.getLogger(__name__)
 
 EpisodeKey = tuple[str, int, str, str]  # task id, variation, agent, config hash
 
@@ -140,7 +143,14 @@ class EpisodeLog:
 
     def __init__(self, path: Path) -> None:
         self.path = Path(path)
+        jsonl.track(self.path)
         jsonl.repair(self.path)
+        moved = jsonl.quarantine(self.path)
+        if moved:
+            log.warning(
+                "%s: %d malformed line(s) moved to %s; every other record is kept",
+                self.path, moved, jsonl.quarantine_path(self.path),
+            )  # fmt: skip
 
     def append(self, record: EpisodeRecord) -> None:
         jsonl.append_line(self.path, record.to_dict())

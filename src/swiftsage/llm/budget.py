@@ -63,7 +63,9 @@ class Budget:
     ) -> None:
         self.max_tokens = max_tokens
         self.max_usd = max_usd
-        self._db = SharedSqlite(Path(ledger), _SCHEMA) if ledger is not None else None
+        self._db = None
+        if ledger is not None:
+            self._db = SharedSqlite(Path(ledger), _SCHEMA, moved_by="the Budget's ledger path")
         self._spend = Spend()
         self._lock = threading.Lock()
         self._settled = threading.Condition()

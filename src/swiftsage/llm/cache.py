@@ -59,7 +59,9 @@ class ResponseCache:
                 "point it elsewhere (the default is <paths.artifacts>/llm_cache)"
             )
         self.folder = folder
-        self._db = SharedSqlite(folder / "responses.sqlite", _SCHEMA)
+        self._db = SharedSqlite(
+            folder / "responses.sqlite", _SCHEMA, moved_by="llm.cache_dir=<folder>"
+        )
 
     def get(self, key: str) -> CachedResponse | None:
         row = (

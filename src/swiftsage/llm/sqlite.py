@@ -8,6 +8,8 @@ import threading
 import time
 from pathlib import Path
 
+from swiftsage.errors import unwritable
+
 _BUSY_TIMEOUT_S = 60.0
 
 
@@ -33,13 +35,20 @@ class SharedSqlite:
     file system (not NFS).
     """
 
-    def __init__(self, path: Path, schema: str) -> None:
+    def __init__(self, path: Path, schema: str, *, moved_by: str) -> None:
+        """Open (or create) ``path``; ``moved_by`` names the setting that moves it, for the
+        error raised when it cannot be written."""
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
         self._schema = schema
         self._local = threading.local()
-        with self.connect() as conn:
-            conn.executescript(schema)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with self.connect() as conn:
+                conn.executescript(schema)
+                conn.execute("BEGIN IMMEDIATE")  # a read-only file fails here, not mid-run
+                conn.execute("ROLLBACK")
+        except (OSError, sqlite3.OperationalError) as err:
+            raise unwritable(self.path, err, moved_by) from err
 
     def connect(self) -> sqlite3.Connection:
         """This thread's connection (a new one after a fork)."""

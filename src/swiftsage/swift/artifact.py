@@ -25,6 +25,20 @@ class MissingArtifactError(SwiftsageError):
     """A trained Swift artifact that a run needs does not exist (or is incomplete)."""
 
 
+class CorruptArtifactError(SwiftsageError):
+    """A trained Swift artifact exists but its files cannot be read (truncated, corrupt)."""
+
+
+def corrupt_artifact(path: Path, err: BaseException) -> CorruptArtifactError:
+    """The one-line error for an artifact at ``path`` that failed to load with ``err``."""
+    reason = str(err).strip().splitlines()[0] if str(err).strip() else type(err).__name__
+    return CorruptArtifactError(
+        f"the trained Swift at {path} cannot be read ({type(err).__name__}: {reason}); it is "
+        "truncated or corrupt: train it again with `python run.py recipe=train force=true` "
+        "(or add force=true to this pipeline run) with this run's data/model/trainer overrides"
+    )
+
+
 @dataclass(frozen=True)
 class SwiftMeta:
     """What a Swift checkpoint was trained for, and how training went."""
@@ -89,4 +103,7 @@ def read_meta(path: Path) -> SwiftMeta:
             f"{path} is not a trained Swift artifact (no {META_FILE}); train one with "
             "`python run.py recipe=train ...`"
         )
-    return SwiftMeta(**json.loads(meta.read_text()))
+    try:
+        return SwiftMeta(**json.loads(meta.read_text()))
+    except (ValueError, TypeError) as err:
+        raise corrupt_artifact(Path(path), err) from err

@@ -14,7 +14,13 @@ from transformers import PreTrainedModel, PreTrainedTokenizerBase
 from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import ExecutedStep
 from swiftsage.errors import ConfigError
-from swiftsage.swift.artifact import MissingArtifactError, check_trained_for, is_artifact, read_meta
+from swiftsage.swift.artifact import (
+    MissingArtifactError,
+    check_trained_for,
+    corrupt_artifact,
+    is_artifact,
+    read_meta,
+)
 from swiftsage.swift.backbone import load_pretrained
 from swiftsage.swift.beam_search import beam_search
 from swiftsage.swift.config import ModelConfig
@@ -72,7 +78,10 @@ class SwiftPolicy:
         meta = read_meta(path)
         if data_format is not None or k is not None:
             meta.check_data(data_format or meta.data_format, k if k is not None else meta.k)
-        model, tokenizer = load_pretrained(Path(path))
+        try:
+            model, tokenizer = load_pretrained(Path(path))
+        except Exception as err:  # safetensors, torch and tokenizers raise their own types
+            raise corrupt_artifact(Path(path), err) from err
         contexts = ContextBuilder.create(
             meta.data_format, meta.k, meta.drop_actions, meta.drop_action_prefixes
         )
