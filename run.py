@@ -9,13 +9,17 @@ from typing import Any
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.utils import instantiate
-from omegaconf import DictConfig
+from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.config import register_schemas
+from swiftsage.config.help import help_page
+from swiftsage.config.overrides import override_problems
 from swiftsage.errors import SwiftsageError
 from swiftsage.jsonl import kept_records
 
+CONF = Path(__file__).resolve().parent / "conf"
 register_schemas()
+OmegaConf.register_new_resolver("swiftsage_help", lambda: help_page(CONF))  # --help's page
 
 
 @hydra.main(version_base="1.3", config_path="conf", config_name="config")
@@ -35,5 +39,15 @@ def main(cfg: DictConfig) -> Any:
         sys.exit(130)
 
 
+def check_overrides(args: list[str]) -> None:
+    """Stop, one line per problem, on overrides naming a missing option or unknown key."""
+    problems = override_problems([a for a in args if "=" in a and not a.startswith("-")], CONF)
+    for problem in problems:
+        print(f"error: {problem}", file=sys.stderr)
+    if problems:
+        sys.exit(2)
+
+
 if __name__ == "__main__":
+    check_overrides(sys.argv[1:])
     main()

@@ -24,6 +24,9 @@ force: false      # redo a step even when its artifact already exists
 progress: true    # progress bars on long work
 
 hydra:
+  help:   # python run.py --help: swiftsage's groups, experiments and common overrides
+    app_name: swiftsage
+    template: ${swiftsage_help:}
   callbacks:
     sweep_summary:   # a multirun writes sweep.md / sweep.png (and a W&B run) at its folder
       _target_: swiftsage.evaluate.sweep.SweepSummary

@@ -1,6 +1,6 @@
 # The simulator's gold path: the upper bound, and a check of the harness (scores 100).
 defaults:
-  - schema
+  - /schemas/agent/schema@_here_
   - _self_
 
 name: oracle

@@ -1,6 +1,6 @@
 # Uniform over the valid actions: the floor.
 defaults:
-  - schema
+  - /schemas/agent/schema@_here_
   - _self_
 
 name: random

@@ -2,7 +2,7 @@
 # prompt are a preset: agent/rules=react_paper (the default, prompt=react_paper: an action not
 # valid verbatim goes to the nearest valid one) or react_original (the released code's, F3).
 defaults:
-  - react_schema
+  - /schemas/agent/react_schema@_here_
   - rules: react_paper
   - _self_
 

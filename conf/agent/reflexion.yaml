@@ -3,7 +3,7 @@
 # a preset: agent/rules=reflexion_paper (the default: up to 4 trials, prompt=reflexion_paper)
 # or reflexion_original (the released code's, ORIGINAL_CODE.md F4).
 defaults:
-  - reflexion_schema
+  - /schemas/agent/reflexion_schema@_here_
   - rules: reflexion_paper
   - _self_
 

@@ -1,7 +1,7 @@
 # Sage alone (an ablation, no published row): Sage plans and grounds an action buffer each
 # time the buffer is empty; no Swift. Buffer failures end a buffer by the switch/ rules.
 defaults:
-  - sage_only_schema
+  - /schemas/agent/sage_only_schema@_here_
   - _self_
 
 name: sage_only

@@ -2,7 +2,7 @@
 # valid ones. Its rules and prompt are a preset: agent/rules=saycan_paper (the default,
 # prompt=saycan_paper) or saycan_original (the released code's, ORIGINAL_CODE.md F2).
 defaults:
-  - saycan_schema
+  - /schemas/agent/saycan_schema@_here_
   - rules: saycan_paper
   - _self_
 

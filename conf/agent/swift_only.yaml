@@ -2,7 +2,7 @@
 # default: its best valid candidate each step, no immediate repeats) or swift_only_original
 # (the released code's, ORIGINAL_CODE.md F1).
 defaults:
-  - swift_only_schema
+  - /schemas/agent/swift_only_schema@_here_
   - rules: swift_only_paper
   - _self_
 

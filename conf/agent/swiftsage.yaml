@@ -2,7 +2,7 @@
 # switch=paper runs the paper's description; switch=original the released code's loop, with
 # the stop rules below and the fallback_ranker part (README "The released code's SwiftSage").
 defaults:
-  - swiftsage_schema
+  - /schemas/agent/swiftsage_schema@_here_
   - _self_
 
 name: swiftsage

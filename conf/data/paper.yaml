@@ -2,7 +2,7 @@
 # variations and the first 10 dev variations per task, collected without
 # simplifications, down-sampled, formatted as K=10 "v4" windows.
 defaults:
-  - schema
+  - /schemas/data/schema@_here_
   - _self_
 
 name: paper

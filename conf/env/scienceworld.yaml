@@ -1,6 +1,6 @@
 # ScienceWorld workers (one JVM each) and the episode settings used for evaluation.
 defaults:
-  - schema
+  - /schemas/env/schema@_here_
   - _self_
 
 num_workers: 2            # JVMs side by side (each ~1 GB with the heap cap below)

@@ -1,7 +1,7 @@
 # The paper's protocol: the first 10 test variations of every task (270 episodes),
 # ScienceWorld's `easy` simplification, one step limit for every agent.
 defaults:
-  - schema
+  - /schemas/eval/schema@_here_
   - _self_
 
 name: test10

@@ -1,7 +1,7 @@
 # The trajectory explorer (explorer.html beside every run's results.md, and an index from
 # recipe=report): its failure-tag rules and module colours. Not part of a run's identity.
 defaults:
-  - schema
+  - /schemas/explorer/schema@_here_
   - _self_
 
 name: default

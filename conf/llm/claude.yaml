@@ -1,6 +1,6 @@
 # Anthropic Claude (a pinned snapshot). Key: ANTHROPIC_API_KEY.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: claude

@@ -1,6 +1,6 @@
 # GPT-3.5-turbo, the paper's "ChatGPT" runs (appendix, Table 6). Key: OPENAI_API_KEY.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: gpt35

@@ -1,6 +1,6 @@
 # GPT-4, the paper's Sage LLM (its 2023 snapshot). Key: OPENAI_API_KEY.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: gpt4

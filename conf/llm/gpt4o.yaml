@@ -1,6 +1,6 @@
 # GPT-4o (a pinned snapshot): cheaper and faster than GPT-4. Key: OPENAI_API_KEY.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: gpt4o

@@ -2,7 +2,7 @@
 # in this process (transformers behind litellm's custom-provider hook). No key, no network.
 # A 135M model: it runs the whole pipeline for real, but its plans are poor.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: smollm2_local

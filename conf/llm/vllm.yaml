@@ -2,7 +2,7 @@
 # llm.model=openai/<served model name>, llm.api_base=http://HOST:PORT/v1; a server started
 # with --api-key wants llm.api_key_env=<the variable holding it>.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: vllm

@@ -2,7 +2,7 @@
 # data with AdamW (lr 1e-4, eps 1e-6), effective batch 128, constant learning rate, the best
 # checkpoint by dev loss; sources <= 1024 tokens, targets <= 16; 5 beams, 5 candidates.
 defaults:
-  - schema
+  - /schemas/model/schema@_here_
   - _self_
 
 name: flan_t5_large

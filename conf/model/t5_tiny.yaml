@@ -2,7 +2,7 @@
 # prepared dataset's text: no download, trains on a CPU. For the quickstart and the tests;
 # it learns the data's surface patterns, not the paper's results.
 defaults:
-  - schema
+  - /schemas/model/schema@_here_
   - _self_
 
 name: t5_tiny

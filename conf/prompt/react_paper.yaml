@@ -5,7 +5,7 @@
 # Templates are Jinja2 (trim_blocks, lstrip_blocks, strict undefined). Bump `version` when
 # the wording changes.
 defaults:
-  - react_schema
+  - /schemas/prompt/react_schema@_here_
   - _self_
 
 name: react_paper

@@ -4,7 +4,7 @@
 # Templates are Jinja2 (trim_blocks, lstrip_blocks, strict undefined). Bump `version` when
 # the wording changes: the golden-render tests pin the output of each version.
 defaults:
-  - schema
+  - /schemas/prompt/schema@_here_
   - _self_
 
 name: sage_paper

@@ -5,7 +5,7 @@
 # and a final ">" the LLM continues. No think lines (the released prompt_no_think). Wording is
 # ours. Bump `version` when the wording changes.
 defaults:
-  - saycan_schema
+  - /schemas/prompt/saycan_schema@_here_
   - _self_
 
 name: saycan_original

@@ -4,7 +4,7 @@
 # Templates are Jinja2 (trim_blocks, lstrip_blocks, strict undefined). Bump `version` when
 # the wording changes.
 defaults:
-  - saycan_schema
+  - /schemas/prompt/saycan_schema@_here_
   - _self_
 
 name: saycan_paper

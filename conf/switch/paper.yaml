@@ -1,6 +1,6 @@
 # When SwiftSage switches from Swift to Sage (paper §3.4 and appendix B.3).
 defaults:
-  - schema
+  - /schemas/switch/schema@_here_
   - _self_
 
 name: paper

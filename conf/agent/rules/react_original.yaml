@@ -3,7 +3,7 @@
 # 0), the released grounding (F0) by shared words, thoughts as recorded turns [Q-32], the
 # loop stop, 100 moves and 200 turns.
 defaults:
-  - react_schema
+  - /schemas/agent/rules/react_schema@_here_
   - override /prompt@_global_.prompt: react_original
   - _self_
 

@@ -2,7 +2,7 @@
 # thoughts in a row, edit-distance grounding; eval.step_limit. These are the defaults of
 # ReActRulesConfig (src/swiftsage/baselines/config.py).
 defaults:
-  - react_schema
+  - /schemas/agent/rules/react_schema@_here_
   - override /prompt@_global_.prompt: react_paper
   - _self_
 

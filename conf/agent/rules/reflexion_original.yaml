@@ -3,7 +3,7 @@
 # 100; the last 3 reflections shown (prompt=reflexion_original: the retry ladder and the
 # released reflection prompt's structure, without its ALFWorld examples [Q-33]).
 defaults:
-  - reflexion_schema
+  - /schemas/agent/rules/reflexion_schema@_here_
   - override /prompt@_global_.prompt: reflexion_original
   - _self_
 

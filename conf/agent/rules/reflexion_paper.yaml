@@ -3,7 +3,7 @@
 # variation, every reflection shown. These are the defaults of ReflexionRulesConfig
 # (src/swiftsage/baselines/config.py).
 defaults:
-  - reflexion_schema
+  - /schemas/agent/rules/reflexion_schema@_here_
   - override /prompt@_global_.prompt: reflexion_paper
   - _self_
 

@@ -2,7 +2,7 @@
 # run_eval_saycan.sh): prompt=saycan_original (one growing transcript, 5 one-line samples at
 # temperature 0.5), the released grounding (F0) with SentenceBERT, the loop stop, 100 moves.
 defaults:
-  - saycan_schema
+  - /schemas/agent/rules/saycan_schema@_here_
   - override /prompt@_global_.prompt: saycan_original
   - _self_
 

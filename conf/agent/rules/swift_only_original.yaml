@@ -3,7 +3,7 @@
 # (F0) of Swift's candidates, the loop stop, no ambiguity answers. One override flips a rule,
 # e.g. agent.rules.grounding.exclude_recent=0 or agent.rules.loop_stop=null.
 defaults:
-  - swift_only_schema
+  - /schemas/agent/rules/swift_only_schema@_here_
   - _self_
 
 name: swift_only_original

@@ -3,7 +3,7 @@
 # SwiftOnlyRulesConfig (src/swiftsage/baselines/config.py); swift_only_original has the
 # released ones.
 defaults:
-  - swift_only_schema
+  - /schemas/agent/rules/swift_only_schema@_here_
   - _self_
 
 name: swift_only_paper

@@ -18,6 +18,7 @@ from omegaconf.errors import OmegaConfBaseException
 from swiftsage.agents.config import AGENT_SCHEMAS, AgentConfig, SwitchConfig
 from swiftsage.agents.factory import PromptOption, RunParts
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
+from swiftsage.config.overrides import unknown_keys
 from swiftsage.config.paths import dataset_dir, runs_dir, swift_dir, trajectory_store_dir
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
@@ -36,7 +37,14 @@ PROMPT_SCHEMAS: tuple[type, ...] = (PromptConfig, SayCanPromptConfig, ReActPromp
 def typed(node: DictConfig, schemas: Sequence[type[T]], group: str) -> T:
     """``node`` as its schema object. A composed node already has its schema; a saved
     (plain) one is merged into the one of ``schemas`` whose fields are its keys."""
-    if OmegaConf.get_type(node) in schemas:
+    composed = OmegaConf.get_type(node)
+    if composed is not None and composed in schemas:
+        unknown = unknown_keys(node, composed, group)  # e.g. added with `+`
+        if unknown:
+            raise ConfigError(
+                f"unknown key(s) {', '.join(unknown)}: {group}'s schema "
+                f"{composed.__name__} has no such setting"
+            )
         return OmegaConf.to_object(node)  # type: ignore[return-value]
     keys = set(node)
     for schema in schemas:

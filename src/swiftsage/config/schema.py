@@ -1,10 +1,11 @@
 """The schema registry: every config group's schema, registered with Hydra's ConfigStore.
 
-Each schema lives in its layer (``swiftsage.env.config``, ``swiftsage.data.config``, …).
-Each YAML option of a group lists the group's ``schema`` first in its ``defaults``, so a
-misspelt key or a value of the wrong type fails when the config is composed. A value the
-YAML options set lives there only, its meaning in a comment (``MISSING`` in the schema); a
-default in a schema is one no option sets.
+Each schema lives in its layer (``swiftsage.env.config``, ``swiftsage.data.config``, …) and
+is stored under ``schemas/<group>``, out of the group's own options (``agent=…`` never
+offers a schema). Each YAML option of a group lists its schema first in its ``defaults``
+(``/schemas/<group>/<name>@_here_``), so a misspelt key or a value of the wrong type fails
+when the config is composed. A value the YAML options set lives there only, its meaning in
+a comment (``MISSING`` in the schema); a default in a schema is one no option sets.
 """
 
 from __future__ import annotations
@@ -27,24 +28,36 @@ from swiftsage.llm.config import LLMConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.swift.config import ModelConfig
 
+SCHEMA_ROOT = "schemas"
+# each schema-typed group's schemas by name (a group's options each pick one)
+GROUP_SCHEMAS: dict[str, dict[str, type]] = {
+    "env": {"schema": EnvConfig},
+    "data": {"schema": DataConfig},
+    "model": {"schema": ModelConfig},
+    "eval": {"schema": EvalConfig},
+    "switch": {"schema": SwitchConfig},
+    "explorer": {"schema": ExplorerConfig},
+    "llm": {"schema": LLMConfig},
+    "prompt": {
+        "schema": PromptConfig,
+        "saycan_schema": SayCanPromptConfig,
+        "react_schema": ReActPromptConfig,  # and Reflexion
+    },
+    "agent": dict(AGENT_SCHEMAS),
+    # the baselines' rule presets (agent/rules/<agent>_paper, <agent>_original)
+    "agent/rules": {
+        "swift_only_schema": SwiftOnlyRulesConfig,
+        "saycan_schema": SayCanRulesConfig,
+        "react_schema": ReActRulesConfig,
+        "reflexion_schema": ReflexionRulesConfig,
+    },
+}
+
 
 def register_schemas() -> None:
-    """Make each schema available to its group's YAML options as ``schema``."""
+    """Make each schema available to its group's YAML options as
+    ``/schemas/<group>/<name>``."""
     store = ConfigStore.instance()
-    store.store(group="env", name="schema", node=EnvConfig)
-    store.store(group="data", name="schema", node=DataConfig)
-    store.store(group="model", name="schema", node=ModelConfig)
-    store.store(group="eval", name="schema", node=EvalConfig)
-    store.store(group="switch", name="schema", node=SwitchConfig)
-    store.store(group="explorer", name="schema", node=ExplorerConfig)
-    store.store(group="llm", name="schema", node=LLMConfig)
-    store.store(group="prompt", name="schema", node=PromptConfig)
-    store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
-    store.store(group="prompt", name="react_schema", node=ReActPromptConfig)  # and Reflexion
-    for name, schema in AGENT_SCHEMAS.items():
-        store.store(group="agent", name=name, node=schema)
-    # the baselines' rule presets (agent/rules/<agent>_paper, <agent>_original)
-    store.store(group="agent/rules", name="swift_only_schema", node=SwiftOnlyRulesConfig)
-    store.store(group="agent/rules", name="saycan_schema", node=SayCanRulesConfig)
-    store.store(group="agent/rules", name="react_schema", node=ReActRulesConfig)
-    store.store(group="agent/rules", name="reflexion_schema", node=ReflexionRulesConfig)
+    for group, schemas in GROUP_SCHEMAS.items():
+        for name, schema in schemas.items():
+            store.store(group=f"{SCHEMA_ROOT}/{group}", name=name, node=schema)

@@ -77,9 +77,12 @@ class EvalJob:
 
 def step_limit_of(protocol: EvalConfig, agent: AgentConfig) -> int:
     """The step limit the run's episodes get: the agent's own if set, else ``eval``'s."""
-    limit = protocol.step_limit if agent.step_limit is None else agent.step_limit
+    if agent.step_limit is None:
+        key, limit, allowed = "eval.step_limit", protocol.step_limit, "an integer ≥ 1"
+    else:
+        key, limit, allowed = "agent.step_limit", agent.step_limit, "an integer ≥ 1 or null"
     if limit < 1:
-        raise ConfigError(f"agent.step_limit must be an integer ≥ 1 or null, got {limit!r}")
+        raise ConfigError(f"{key} must be {allowed}, got {limit!r}")
     return limit
 
 
