@@ -29,7 +29,8 @@ def main(cfg: DictConfig) -> Any:
     try:
         return recipe(cfg, Path(HydraConfig.get().runtime.output_dir))
     except SwiftsageError as err:
-        print(f"error: {err}", file=sys.stderr)
+        for line in str(err).splitlines():  # a preflight lists one problem a line
+            print(f"error: {line}", file=sys.stderr)
         sys.exit(1)
     except KeyboardInterrupt:  # every record written so far is on disk, fsynced
         print(
@@ -48,6 +49,22 @@ def check_overrides(args: list[str]) -> None:
         sys.exit(2)
 
 
+def first_look() -> None:
+    """``python run.py`` alone: the default run's plan, and the experiments to pick from."""
+    page = help_page(CONF).replace("$$", "$")
+    start = page.index("Experiments")
+    print(page[start : page.index("\n\n", start)])
+    print("\nStart one with `python run.py +experiment=NAME` (add recipe.dry_run=true to see its")
+    print("plan first); `python run.py --help` lists every group and the common overrides.")
+
+
 if __name__ == "__main__":
     check_overrides(sys.argv[1:])
-    main()
+    if len(sys.argv) == 1:  # nothing asked for: show the plan, start nothing
+        sys.argv.append("recipe.dry_run=true")
+        try:
+            main()
+        finally:
+            first_look()
+    else:
+        main()

@@ -22,6 +22,8 @@ paths:
 
 force: false      # redo a step even when its artifact already exists
 progress: true    # progress bars on long work
+preflight:
+  check_keys: true  # one 1-token call per paid LLM before the first stage (a rejected key fails then)
 
 hydra:
   help:   # python run.py --help: swiftsage's groups, experiments and common overrides
@@ -38,4 +40,5 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [paths.artifacts, paths.outputs, progress, force]
+        exclude_keys: [paths.artifacts, paths.outputs, progress, force, preflight.check_keys,
+                       recipe.dry_run]

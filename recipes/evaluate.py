@@ -17,6 +17,7 @@ from swiftsage.evaluate.session import EvalJob, EvalRun, evaluate_agent
 from swiftsage.evaluate.shards import Shard
 from swiftsage.evaluate.sweep import RUN_POINTER
 from swiftsage.llm.credentials import redact_secrets
+from swiftsage.plan import Stage, begin
 
 if TYPE_CHECKING:
     from swiftsage.swift.policy import SwiftPolicy
@@ -78,8 +79,18 @@ def eval_job(run: RunConfig, identity: dict) -> EvalJob:
                    run.logger, run.progress)  # fmt: skip
 
 
-def evaluate(cfg: DictConfig, output_dir: Path) -> EvalRun:
-    """Evaluate ``cfg.agent`` on ``cfg.eval``; rerunning the command resumes the run."""
+def evaluate(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> EvalRun | None:
+    """Evaluate ``cfg.agent`` on ``cfg.eval``; rerunning the command resumes the run. The
+    plan and the preflight checks come first (``dry_run``: only they)."""
+    typed = RunConfig.of(cfg)
+    folder, _ = run_folder(typed.outputs, typed.agent.name, run_identity(cfg))
+    if not begin(typed, "evaluate", [Stage.evaluate], eval_folder=folder, dry_run=dry_run):
+        return None
+    return evaluate_stage(cfg, output_dir)
+
+
+def evaluate_stage(cfg: DictConfig, output_dir: Path) -> EvalRun:
+    """Play the episodes, then write and print the results (no plan, no checks)."""
     typed = RunConfig.of(cfg)
     Shard.parse(typed.eval.shard)  # a bad spec fails before any model loads
     make_agent, policy = make_agents(typed)

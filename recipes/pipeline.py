@@ -6,24 +6,38 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from recipes.evaluate import evaluate
+from recipes.evaluate import evaluate_stage, run_identity
 from recipes.prepare import prepare_run
 from recipes.train import train_run
 from swiftsage.agents.config import Part
+from swiftsage.config.paths import run_folder
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.report import render_report
 from swiftsage.evaluate.session import EvalRun
+from swiftsage.plan import Stage, begin
 
 
-def pipeline(cfg: DictConfig, output_dir: Path) -> EvalRun:
-    """Each stage is skipped when the artifact its config hashes to already exists."""
-    run = RunConfig.of(cfg)
+def pipeline_stages(run: RunConfig) -> list[Stage]:
+    """Prepare when Swift trains here or the agent shows demonstrations; train when Swift
+    trains here; always evaluate."""
     trains = run.agent.uses_swift and run.model.trainable
-    if trains or Part.demos in run.agent.parts:  # the baselines' demonstrations
+    stages = [Stage.prepare] if trains or Part.demos in run.agent.parts else []
+    return [*stages, *([Stage.train] if trains else []), Stage.evaluate]
+
+
+def pipeline(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> EvalRun | None:
+    """Each stage is skipped when the artifact its config hashes to already exists; the
+    plan and the checks of every stage come before the first (``dry_run``: only they)."""
+    run = RunConfig.of(cfg)
+    stages = pipeline_stages(run)
+    folder, _ = run_folder(run.outputs, run.agent.name, run_identity(cfg))
+    if not begin(run, "pipeline", stages, eval_folder=folder, dry_run=dry_run):
+        return None
+    if Stage.prepare in stages:
         prepare_run(run)
-    if trains:
+    if Stage.train in stages:
         train_run(run, output_dir / "train")
-    result = evaluate(cfg, output_dir)
+    result = evaluate_stage(cfg, output_dir)
     report = render_report(run.runs, eval_name=run.eval.name)
     if report:
         (output_dir / "report.md").write_text(report)

@@ -8,6 +8,7 @@ from omegaconf import DictConfig
 
 from swiftsage.config.run import RunConfig
 from swiftsage.data.prepare import PreparedData, prepare_data
+from swiftsage.plan import Stage, begin
 
 
 def prepare_run(run: RunConfig) -> PreparedData:
@@ -16,9 +17,13 @@ def prepare_run(run: RunConfig) -> PreparedData:
                         progress=run.progress)  # fmt: skip
 
 
-def prepare(cfg: DictConfig, output_dir: Path) -> PreparedData:
-    """Collect, down-sample and format the data; print and save the statistics table."""
-    prepared = prepare_run(RunConfig.of(cfg))
+def prepare(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> PreparedData | None:
+    """Collect, down-sample and format the data; print and save the statistics table (the
+    plan and the checks first; ``dry_run``: only they)."""
+    run = RunConfig.of(cfg)
+    if not begin(run, "prepare", [Stage.prepare], dry_run=dry_run):
+        return None
+    prepared = prepare_run(run)
     output_dir.mkdir(parents=True, exist_ok=True)
     (output_dir / "stats.md").write_text(prepared.stats_table)
     sizes = ", ".join(f"{split} {len(rows):,}" for split, rows in prepared.dataset.items())

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 from omegaconf import DictConfig
 
 from swiftsage.config.run import RunConfig
+from swiftsage.plan import Stage, begin
 
 if TYPE_CHECKING:
     from lightning import Callback
@@ -27,9 +28,14 @@ def train_run(run: RunConfig, output_dir: Path, *, resume: bool = False,
     )  # fmt: skip
 
 
-def train(cfg: DictConfig, output_dir: Path, *, resume: bool = False) -> TrainResult:
-    """Train (or reuse) the Swift that ``cfg`` describes and print where it is."""
-    result = train_run(RunConfig.of(cfg), output_dir, resume=resume)
+def train(cfg: DictConfig, output_dir: Path, *, resume: bool = False,
+          dry_run: bool = False) -> TrainResult | None:  # fmt: skip
+    """Train (or reuse) the Swift that ``cfg`` describes and print where it is (the plan
+    and the checks first; ``dry_run``: only they)."""
+    run = RunConfig.of(cfg)
+    if not begin(run, "train", [Stage.train], dry_run=dry_run):
+        return None
+    result = train_run(run, output_dir, resume=resume)
     if result.path is None:
         print("\nfast_dev_run: nothing exported\n")
         return result

@@ -163,7 +163,7 @@ def test_wandb_runs_offline_and_never_sees_a_key(compose_cfg, tmp_path, monkeypa
         "logger=wandb",
         f"paths.outputs={tmp_path}",
         "progress=false",
-        "+llm.api_key=${oc.env:OPENAI_API_KEY}",
+        "+llm.params.api_key=${oc.env:OPENAI_API_KEY}",
     )
     run = evaluate(cfg, tmp_path / "hydra")
     [offline] = run.folder.glob("wandb/offline-run-*/run-*.wandb")

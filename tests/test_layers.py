@@ -30,6 +30,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # the schema registry: gathers every layer's config types for Hydra; only the
     # recipes, the entry point, tests and benchmarks import it
     ("config",),
+    ("plan",),  # a recipe's plan and preflight checks, over the typed run config
 )
 RANK = {part: rank for rank, parts in enumerate(LAYERS) for part in parts}
 

@@ -3,3 +3,4 @@
 _target_: recipes.train.train
 _partial_: true
 resume: false   # true: continue an interrupted run from its last checkpoint
+dry_run: false   # true: print the plan and the preflight checks' findings, run nothing

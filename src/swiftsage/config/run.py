@@ -73,6 +73,7 @@ class RunConfig:
     outputs: Path
     force: bool
     progress: bool
+    check_keys: bool  # preflight: one 1-token call per paid LLM before the first stage
     env: EnvConfig
     data: DataConfig
     model: ModelConfig
@@ -94,6 +95,7 @@ class RunConfig:
             outputs=Path(cfg.paths.outputs),
             force=bool(cfg.force),
             progress=bool(cfg.progress),
+            check_keys=bool(cfg.get("preflight", {}).get("check_keys", True)),
             env=typed(cfg.env, [EnvConfig], "env"),
             data=typed(cfg.data, [DataConfig], "data"),
             model=typed(cfg.model, [ModelConfig], "model"),

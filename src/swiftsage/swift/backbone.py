@@ -57,6 +57,23 @@ class Pretrained:
     ) -> tuple[PreTrainedModel, PreTrainedTokenizerBase]:
         return load_pretrained(self.name_or_path, revision=self.revision)
 
+    def unavailable(self) -> str | None:
+        """Why :meth:`load` would fail here without loading anything (offline and not in
+        the local cache), or ``None``."""
+        from huggingface_hub import try_to_load_from_cache
+
+        offline = os.environ.get("HF_HUB_OFFLINE", "") not in ("", "0", "false", "False")
+        if Path(self.name_or_path).is_dir() or not offline:
+            return None
+        cached = try_to_load_from_cache(self.name_or_path, "config.json", revision=self.revision)
+        if isinstance(cached, str):
+            return None
+        return (
+            f"the model {self.name_or_path} is not in the local Hugging Face cache and the hub "
+            f"is off (HF_HUB_OFFLINE=1): `hf download {self.name_or_path}` where it is "
+            f"reachable, or use {OFFLINE_ALTERNATIVE}"
+        )
+
 
 def load_pretrained(
     name_or_path: str | Path, *, revision: str | None = None
@@ -100,6 +117,10 @@ class ScratchT5:
     feed_forward_proj: str = "relu"  # flan-t5: "gated-gelu"
     dropout_rate: float = 0.0
     seed: int = 0
+
+    def unavailable(self) -> str | None:
+        """Nothing to download: built from scratch."""
+        return None
 
     def load(self, dataset_dir: Path | None) -> tuple[PreTrainedModel, PreTrainedTokenizerBase]:
         if dataset_dir is None:
