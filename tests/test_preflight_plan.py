@@ -81,8 +81,9 @@ def test_a_rejected_key_is_found_by_one_token_call(compose_run, llm_server, plac
     llm_server.script(Reply("OK"))
     assert check_key_accepted(run, [Stage.evaluate]) == []
     # off with one override: no call at all
-    quiet = compose_run("recipe=evaluate", "agent=saycan", "llm=gpt4", *places,
-                        f"llm.api_base={llm_server.base_url}", "preflight.check_keys=false")  # fmt: skip
+    base = f"llm.api_base={llm_server.base_url}"
+    quiet = compose_run("recipe=evaluate", "agent=saycan", "llm=gpt4", *places, base,
+                        "preflight.check_keys=false")  # fmt: skip
     assert not quiet.check_keys
     begin(quiet, "evaluate", [Stage.evaluate], eval_folder=quiet.runs / "x", dry_run=False)
     assert llm_server.count == 2

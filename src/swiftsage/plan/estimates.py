@@ -45,9 +45,9 @@ def measured(runs: Path, agent: str) -> PerStep | None:
     if not episodes or not steps:
         return None
     calls = [c for r in episodes for s in r.steps for c in s.llm_calls]
-    seconds = [
-        float(r.seconds) for r in episodes if isinstance(r.seconds, int | float) and r.seconds
-    ]
+    # (a placeholder string in the golden records, 0.0 in records older than the field)
+    numbers: list[object] = [r.seconds for r in episodes]
+    seconds = [float(s) for s in numbers if isinstance(s, int | float) and s > 0]
     tokens = sum(r.tokens for r in episodes)
     completion = sum(int(c.get("completion_tokens", 0)) for c in calls)
     return PerStep(
