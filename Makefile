@@ -71,5 +71,10 @@ bench: install  ## benchmarks (print their figures)
 bench-gpu: install  ## Swift throughput on one GPU (flan-t5-base-shaped T5)
 	$(PY) benchmarks/gpu.py
 
-clean:  ## remove caches (keeps artifacts/ and .venv)
-	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs
+clean:  ## remove tool caches (keeps outputs/, artifacts/ and .venv)
+	rm -rf .pytest_cache .ruff_cache .mypy_cache
+
+.PHONY: clean-results
+clean-results:  ## remove outputs/: every run's records, results and reports
+	@echo "removing outputs/ (every evaluation run's records and results; artifacts/ stays)"
+	rm -rf outputs

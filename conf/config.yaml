@@ -35,7 +35,7 @@ hydra:
   run:
     dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
-    dir: ${paths.outputs}/multirun
+    dir: ${paths.outputs}/multirun/${hydra.runtime.choices.recipe}
     subdir: ${hydra.job.override_dirname}
   job:
     config:

@@ -55,16 +55,32 @@ def _short(value: Any) -> str:
     return text if len(text) <= 40 else text[:37] + "..."
 
 
+def unused_prefixes(config: Mapping[str, Any]) -> tuple[str, ...]:
+    """The groups a run's agent does not use (no LLM, no Swift): not part of its label."""
+    agent = config.get("agent", {})
+    unused: tuple[str, ...] = ()
+    if not agent.get("uses_llm", True):
+        unused += ("llm.", "prompt.")
+    if not agent.get("uses_swift", True):
+        unused += ("model.", "data.", "trainer.")
+    return unused
+
+
 def distinguishing_labels(
     configs: Sequence[Mapping[str, Any]], fallbacks: Sequence[str]
 ) -> list[str]:
     """One label per config: the settings whose values differ between the configs."""
     flats = [
-        {k: v for k, v in _flatten(c).items() if not k.startswith(IGNORED_PREFIXES)}
+        {
+            k: v
+            for k, v in _flatten(c).items()
+            if not k.startswith((*IGNORED_PREFIXES, *unused_prefixes(c)))
+        }
         for c in configs
     ]
     keys = sorted({k for flat in flats for k in flat})
-    differing = [k for k in keys if len({repr(flat.get(k)) for flat in flats}) > 1]
+    # a setting differs between the runs it matters to (an oracle run has no LLM to differ)
+    differing = [k for k in keys if len({repr(f[k]) for f in flats if k in f}) > 1]
     groups = {k.removesuffix(".name") for k in differing if k.endswith(".name")}
     # a differing option (``agent=…``) stands for everything inside it, nested options too
     shown = [
@@ -73,9 +89,9 @@ def distinguishing_labels(
     labels = []
     for flat, fallback in zip(flats, fallbacks, strict=True):
         parts = [
-            f"{k.removesuffix('.name')}={_short(flat.get(k))}" if k.endswith(".name")
-            else f"{k}={_short(flat.get(k))}"
-            for k in shown
+            f"{k.removesuffix('.name')}={_short(flat[k])}" if k.endswith(".name")
+            else f"{k}={_short(flat[k])}"
+            for k in shown if k in flat
         ]  # fmt: skip
         labels.append(", ".join(parts) or fallback)
     if len(set(labels)) < len(labels):  # the same settings twice: tell them apart by folder
@@ -110,6 +126,27 @@ def find_runs(root: Path, eval_name: str | None = None) -> list[Path]:
     if eval_name is None:
         return folders
     return [f for f in folders if OmegaConf.load(f / CONFIG_FILE).eval.name == eval_name]
+
+
+def played_under(config: Mapping[str, Any]) -> dict[str, Any]:
+    """What a run's episodes were played under: its protocol and its effective step limit."""
+    protocol = config.get("eval", {})
+    own = config.get("agent", {}).get("step_limit")
+    return {
+        "eval": protocol.get("name"),
+        "step limit": own if own is not None else protocol.get("step_limit"),
+        "step limits": protocol.get("step_limits") or {},
+        "simplifications": protocol.get("simplifications"),
+        "moves counted": protocol.get("limit_moves", True),
+    }
+
+
+def protocol_difference(one: Mapping[str, Any], other: Mapping[str, Any]) -> str:
+    """``''`` when both runs played under the same protocol, else what differs."""
+    mine, theirs = played_under(one), played_under(other)
+    return "; ".join(
+        f"{key} {mine[key]} vs {theirs[key]}" for key in mine if mine[key] != theirs[key]
+    )
 
 
 def _signed(value: float) -> str:
@@ -156,8 +193,12 @@ def render_report(
              side_by_side({run.label: run.results for run in runs}).rstrip("\n")]  # fmt: skip
     base = runs[0]
     for other in runs[1:]:
-        rows = paired_comparison(base, other, bootstrap)
         lines += ["", f"### {other.label} − {base.label}, paired by episode", ""]
+        unlike = protocol_difference(base.config, other.config)
+        if unlike:
+            lines.append(f"Not paired: the runs were played under different protocols ({unlike}).")
+            continue
+        rows = paired_comparison(base, other, bootstrap)
         if not rows:
             lines.append("No episode in common.")
             continue

@@ -89,6 +89,18 @@ def _score_interval(row: Row) -> tuple[float, float]:
     return row.score_low, row.score_high
 
 
+def ordered_axis(points: list[SweepPoint]) -> list[float] | None:
+    """The swept values as numbers when one key is swept over numbers (an ordered axis);
+    ``None`` for categories (agents, LLMs) or several keys."""
+    keys = list(points[0].values) if points else []
+    if len(keys) != 1:
+        return None
+    try:
+        return [float(p.values[keys[0]]) for p in points]
+    except ValueError:
+        return None
+
+
 def sweep_plot(points: list[SweepPoint], path: Path) -> Path:
     """Overall score with its interval against the swept value(s)."""
     import matplotlib
@@ -98,11 +110,7 @@ def sweep_plot(points: list[SweepPoint], path: Path) -> Path:
 
     names = [", ".join(f"{k}={v}" for k, v in p.values.items()) or p.label for p in points]
     keys = list(points[0].values)
-    xs: list[Any] | None
-    try:
-        xs = [float(p.values[keys[0]]) for p in points] if len(keys) == 1 else None
-    except ValueError:
-        xs = None
+    xs = ordered_axis(points)
     positions = xs if xs is not None else list(range(len(points)))
     scores = [p.overall.score for p in points]
     intervals = [_score_interval(p.overall) for p in points]
@@ -111,7 +119,8 @@ def sweep_plot(points: list[SweepPoint], path: Path) -> Path:
         [high - s for s, (_, high) in zip(scores, intervals, strict=True)],
     ]
     fig, ax = plt.subplots(figsize=(max(4.0, 1.2 * len(points)), 3.2))
-    ax.errorbar(positions, scores, yerr=errors, fmt="o-", capsize=4)
+    # a line only joins ordered values (K = 1, 5, 10); categories are separate points
+    ax.errorbar(positions, scores, yerr=errors, fmt="o-" if xs is not None else "o", capsize=4)
     if xs is None:
         ax.set_xticks(positions, names, rotation=20, ha="right", fontsize=8)
     else:
