@@ -215,7 +215,10 @@ class Evaluator:
         todo = deque(e for e in episodes if (*e, *ours) not in done)
         summary = RunSummary(planned=len(episodes), skipped=len(episodes) - len(todo))
         scores = [record.score for key, record in done.items() if key[2:] == ours]
-        bar = EvalProgress(total=summary.planned, done=summary.skipped, agent=self.agent_name,
+        budget = sum(self.settings.limit_for(task) for task, _ in episodes)
+        left = sum(self.settings.limit_for(task) for task, _ in todo)
+        bar = EvalProgress(total_steps=budget, done_steps=budget - left, episodes=summary.planned,
+                           done=summary.skipped, agent=self.agent_name,
                            enabled=self.progress)  # fmt: skip
         return _Run(todo, summary, bar, scores, Decisions(self.pool.slots))
 
@@ -277,6 +280,8 @@ class Evaluator:
             else:
                 episode.steps.append(_step_log(episode, view))
                 run.summary.steps += 1
+                if len(episode.steps) <= self.settings.limit_for(episode.task_id):
+                    run.bar.step()  # (a replaying agent's later trials are not budgeted)
             episode.view = view
             trial_steps = len(episode.steps) - episode.trial_start
             if not view.done and trial_steps < self.settings.limit_for(episode.task_id):
@@ -437,7 +442,8 @@ class Evaluator:
     def _announce(self, record: EpisodeRecord) -> None:
         if self.on_episode is not None:
             self.on_episode(record)
-        self._run.bar.episode_done()
+        limit = self.settings.limit_for(record.task_id)
+        self._run.bar.episode_done(unplayed_steps=max(limit - len(record.steps), 0))
 
 
 def _info(episode: _Episode, view: EnvView) -> EpisodeInfo:

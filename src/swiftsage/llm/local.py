@@ -11,7 +11,10 @@ shared its batch, and on a CPU the one generation already uses every core.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
+import io
+import logging
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -22,6 +25,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.llm.backend import load_litellm
 
 litellm = load_litellm()
+log = logging.getLogger(__name__)
 _CustomLLM: Any = litellm.CustomLLM  # litellm is imported at run time, untyped here
 _LOCK = threading.Lock()  # one load at a time; one call (tokenize, generate) at a time
 _MODELS: dict[tuple[Path, str], tuple[Any, Any]] = {}
@@ -33,8 +37,12 @@ def _load_model(folder: Path, file: str) -> tuple[Any, Any]:
         if (folder, file) not in _MODELS:
             from transformers import AutoModelForCausalLM, AutoTokenizer
 
-            tokenizer = AutoTokenizer.from_pretrained(folder, gguf_file=file)
-            model = AutoModelForCausalLM.from_pretrained(folder, gguf_file=file)
+            log.info("loading %s (dequantising the GGUF takes ~25 s)", file)
+            # transformers draws its own bar over the GGUF's tensors: inside an evaluation's
+            # bar it would nest, so its output is dropped while the model loads
+            with contextlib.redirect_stderr(io.StringIO()):
+                tokenizer = AutoTokenizer.from_pretrained(folder, gguf_file=file)
+                model = AutoModelForCausalLM.from_pretrained(folder, gguf_file=file)
             _MODELS[folder, file] = (tokenizer, model.eval())
         return _MODELS[folder, file]
 

@@ -24,6 +24,7 @@ from swiftsage.swift.config import ModelConfig, TrainConfig
 from swiftsage.swift.datamodule import SwiftDataModule
 from swiftsage.swift.loggers import RunLogger
 from swiftsage.swift.module import SwiftModule
+from swiftsage.swift.progress import StepProgressBar
 
 log = logging.getLogger(__name__)
 
@@ -101,7 +102,8 @@ def train_swift(
     )
     run_logger = RunLogger.from_config(logger, output_dir)
     run_logger.log_config(config)
-    lightning = _trainer(trainer, model_cfg.train, output_dir, [checkpoint, *callbacks],
+    bars = [StepProgressBar()] if trainer.get("enable_progress_bar", True) else []
+    lightning = _trainer(trainer, model_cfg.train, output_dir, [checkpoint, *bars, *callbacks],
                          run_logger)  # fmt: skip
     try:
         lightning.fit(module, datamodule=datamodule, ckpt_path=ckpt_path)
