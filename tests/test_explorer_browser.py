@@ -11,8 +11,9 @@ from recipes.evaluate import evaluate
 from recipes.report import report
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.explorer import TagRules, episode_tags
+from swiftsage.evaluate.explorer.data import chosen_by, end_reason
 from swiftsage.evaluate.explorer.headless import headless_page
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.records import EpisodeLog, read_goals
 
 PLAN = "A1: a bowl. A4: go to the kitchen. A5: look at the bowl."
 
@@ -74,11 +75,22 @@ def test_the_explorer_opens_and_shows_the_records(quickstart_runs, tmp_path):
         page.wait_for_selector("body[data-episode]")
         rows = page.locator("#steps tbody tr.step")
         assert rows.count() == len(record.steps)
+        goal = read_goals(run.folder)[("4-2", record.variation)]
+        assert page.inner_text("#ep-goal") == f"goal: {goal}" and len(goal) > 20
+        assert page.inner_text("#ep-ended") == "ended: " + end_reason(record, 12)
+        legend = page.inner_text("#legend")
+        assert "swift" in legend and "sage" in legend and "✓ valid" in legend
+        assert "{" not in page.inner_text("#steps")  # no raw JSON anywhere in the steps
         modules = set()
         for i, step in enumerate(record.steps):
             row = rows.nth(i)
             assert row.locator("td.action").inner_text() == step.action
             assert row.get_attribute("data-module") == step.module
+            assert row.locator("td.module").inner_text() == chosen_by(step)
+            dropped = row.locator("ul.dropped li")
+            assert dropped.count() == len(step.info.get("buffer_dropped", ()))
+            for j in range(dropped.count()):
+                assert dropped.nth(j).get_attribute("data-reason")
             band = row.locator("td.band").evaluate("e => getComputedStyle(e).backgroundColor")
             assert band == rgb(colours[step.module])
             assert row.locator("td.score").inner_text() == str(step.score)
@@ -135,6 +147,9 @@ def test_the_report_writes_an_index_over_the_runs(quickstart_runs, compose_cfg, 
         page.wait_for_selector("body[data-ready=true]")
         labels = page.locator("#run-select option").all_inner_texts()
         assert sorted(label.split("@")[0] for label in labels) == ["oracle", "swiftsage"]
+        opened = page.locator("#run-select").evaluate("s => s.options[s.selectedIndex].text")
+        assert opened.startswith("swiftsage")  # the first run that is not the oracle's
+        assert "cell colour: score" in page.inner_text("#grid-legend")
         oracle_label = next(label for label in labels if label.startswith("oracle"))
         page.select_option("#run-select", index=labels.index(oracle_label))
         assert page.locator("#grid td.cell").count() == 2

@@ -198,3 +198,42 @@ def test_the_page_embeds_every_episode_and_escapes_markup(tmp_path):
     steps = unpack(ep["detail"])["steps"]
     assert steps[1]["observation"] == "a </script><b>room</b>"
     assert data["colours"]["swift"] == "#2563eb" and "loop" in data["tag_labels"]
+
+
+def _swift_step(action, candidates, valid, **info):
+    info = {"candidates_valid": valid, **info}
+    return StepLog(action, action, "", 0, 0, "swift", info=info, candidates=tuple(candidates))
+
+
+def test_the_explorer_names_who_chose_each_step():
+    from swiftsage.evaluate.explorer.data import chosen_by
+
+    assert chosen_by(_swift_step("open door", ["open door", "x"], [True, False])) == "swift"
+    fallback = _swift_step("look around", ["a", "b"], [False, False], sage_call=True)
+    assert chosen_by(fallback) == "fallback: look around"  # not "swift"
+    assert (
+        chosen_by(_swift_step("a", ["a", "b"], [False, False])) == "fallback: an invalid candidate"
+    )
+    assert (
+        chosen_by(_swift_step("a", ["a"], [True], sage_call=True))
+        == "swift (Sage gave nothing usable)"
+    )
+    sage = StepLog("go to kitchen", "go to kitchen", "", 0, 0, "sage", info={"sage_call": True})
+    assert chosen_by(sage) == "sage"
+    buffered = StepLog("look", "look", "", 0, 0, "sage", info={"buffer_event": "ran"})
+    assert chosen_by(buffered) == "sage (buffer)"
+
+
+def test_each_dropped_buffer_entry_gets_a_reason_and_the_end_is_explained():
+    from swiftsage.evaluate.explorer.data import dropped_reasons, end_reason
+
+    info = {"sage_call": True, "skipped": 1, "buffer_dropped": ["x", "y"]}
+    call = StepLog("a", "a", "", 0, 0, "sage", info=info)
+    assert dropped_reasons({}, call) == [["x", "not a valid action here"],
+                                         ["y", "the rest of the buffer was given up"]]  # fmt: skip
+    ran = StepLog("b", "b", "", 0, 0, "sage", info={"buffer_event": "ran", "buffer_dropped": ["z"]})
+    assert dropped_reasons({"buffer_event": "ran"}, ran) == [["z", "not a valid action here"]]
+    steps = [StepLog("a", "a", "", 10, 10, "swift")] * 29
+    record = EpisodeRecord("4-2", 225, "swiftsage", "h", "finished", 10, tuple(steps))
+    assert end_reason(record, 30).startswith("the simulator ended it after 29 of 30 steps")
+    assert end_reason(record, 29) == "the step limit (29 steps)"

@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -161,6 +162,25 @@ class EpisodeLog:
     def finished(self) -> dict[EpisodeKey, EpisodeRecord]:
         """The finished episode of each key (the first one, should a key repeat)."""
         return finished_by_key(self)
+
+    def note_goal(self, task_id: str, variation: int, goal: str) -> None:
+        """Keep the episode's task description beside the records (``goals.jsonl``, for the
+        explorer; the records' format stays as it is)."""
+        line = json.dumps({"task_id": task_id, "variation": variation, "goal": goal})
+        with (self.path.parent / GOALS_FILE).open("a", encoding="utf-8") as handle:
+            handle.write(line + "\n")  # one short append: whole even beside other shards
+
+
+GOALS_FILE = "goals.jsonl"
+
+
+def read_goals(folder: Path) -> dict[tuple[str, int], str]:
+    """The task description of each episode of the run in ``folder`` that noted one."""
+    return {
+        (g["task_id"], int(g["variation"])): str(g["goal"])
+        for g in jsonl.read_lines(Path(folder) / GOALS_FILE)
+        if {"task_id", "variation", "goal"} <= set(g)
+    }
 
 
 RECORDS_FILE = "episodes.jsonl"

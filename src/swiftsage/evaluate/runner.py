@@ -272,6 +272,8 @@ class Evaluator:
             run.summary.timings["simulator"] += view.simulator_s
             run.summary.timings["valid_actions"] += view.valid_s
             if episode.view is None:
+                if episode.trial_start == 0:
+                    self.log.note_goal(episode.task_id, episode.variation, view.task_description)
                 try:
                     episode.agent.reset(_info(episode, view), view)
                 except Exception as err:

@@ -13,7 +13,7 @@ import base64
 import gzip
 import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from swiftsage.evaluate.explorer.tags import TAG_LABELS, TagRules, episode_tags, trial_spans
@@ -59,6 +59,69 @@ def _compact(view: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+def chosen_by(step: StepLog) -> str:
+    """Who really chose the step, from its module and ``info``: ``sage`` (a fresh plan or
+    its buffer), ``swift``, or a named fallback or rule where neither did (an action none
+    of Swift's valid candidates gave, e.g. ``look around`` after Sage gave nothing)."""
+    info = step.info
+    if "sbert_fallback" in info:
+        return "fallback: SBERT ranker"
+    if step.module == "sage":
+        return "sage" if info.get("sage_call") else "sage (buffer)"
+    if step.module != "swift":
+        return step.module
+    valid = info.get("candidates_valid")
+    chosen = [
+        ok for text, ok in zip(step.candidates, valid or (), strict=False) if text == step.action
+    ]
+    if step.candidates and step.action not in step.candidates:
+        return f"fallback: {step.action}"
+    if valid is not None and chosen and not any(chosen):
+        return "fallback: an invalid candidate"
+    if info.get("sage_call"):
+        return "swift (Sage gave nothing usable)"
+    return "swift"
+
+
+def dropped_reasons(view: dict[str, Any], step: StepLog) -> list[list[str]]:
+    """``[entry, reason]`` for each buffered action dropped before this step: an entry
+    skipped at the buffer's head because it was not valid here (the step then ran a later
+    one, or a Sage call counted it as skipped), else dropped with the rest of the buffer
+    (its failure limit reached, or Swift took over)."""
+    dropped = list(step.info.get("buffer_dropped", ()))
+    skipped = int(step.info.get("skipped", 0) or 0)
+    ran_later = bool(view.get("buffer_event"))
+    reasons = []
+    for i, entry in enumerate(dropped):
+        invalid = i < skipped or (ran_later and not step.info.get("sage_call"))
+        why = "not a valid action here" if invalid else "the rest of the buffer was given up"
+        reasons.append([entry, why])
+    return reasons
+
+
+def end_reason(record: EpisodeRecord, step_limit: int | None) -> str:
+    """Why the episode ended, from its record: the agent's own reason, an error, the task
+    done, a fatal −100, the step limit, or the simulator's end (e.g. its move limit)."""
+    if record.end_reason:
+        return f"the agent ended it: {record.end_reason}"
+    if record.status == "error":
+        last = (record.error or "").strip().splitlines()
+        return f"an error: {last[-1] if last else 'unknown'}"
+    scores = [s.score for s in record.steps]
+    if scores and scores[-1] >= 100:
+        return "the task was completed (score 100)"
+    if scores and scores[-1] < 0:
+        return "a fatal action (score −100)"
+    if step_limit is None:
+        return f"the simulator or the step limit, after {len(record.steps)} steps"
+    if len(record.steps) >= step_limit:
+        return f"the step limit ({step_limit} steps)"
+    return (
+        f"the simulator ended it after {len(record.steps)} of {step_limit} steps (its move "
+        "limit counts the simulator's own moves too)"
+    )
+
+
 def step_view(step: StepLog, trial: int) -> dict[str, Any]:
     """What the step table shows of one step (empty fields left out, see :func:`_compact`)."""
     info = step.info
@@ -78,6 +141,7 @@ def step_view(step: StepLog, trial: int) -> dict[str, Any]:
             "score": step.score,
             "reward": step.reward,
             "module": step.module,
+            "chosen_by": chosen_by(step),
             "trial": trial,
             "candidates": candidates,
             "sage_call": bool(info.get("sage_call")),
@@ -132,8 +196,9 @@ def mark_buffer_fates(views: list[dict[str, Any]]) -> None:
         view["buffer_fates"] = fates
 
 
-def episode_detail(record: EpisodeRecord) -> dict[str, Any]:
-    """The steps, trials and error of one episode, for the episode view."""
+def episode_detail(record: EpisodeRecord, step_limit: int | None = None,
+                   goal: str | None = None) -> dict[str, Any]:  # fmt: skip
+    """The steps, trials and error of one episode, why it ended, and its goal."""
     trial_of = [0] * len(record.steps)
     for number, (start, end, _) in enumerate(trial_spans(record)):
         trial_of[start:end] = [number] * (end - start)
@@ -148,12 +213,18 @@ def episode_detail(record: EpisodeRecord) -> dict[str, Any]:
         for t in record.trials
     ]
     views = [step_view(s, trial_of[i]) for i, s in enumerate(record.steps)]
+    for view, step in zip(views, record.steps, strict=True):
+        reasons = dropped_reasons(view, step)
+        if reasons:
+            view["dropped_reasons"] = reasons
     mark_buffer_fates(views)
     return {
         "steps": views,
         "trials": trials,
         "error": record.error,
         "end_reason": record.end_reason,
+        "ended": end_reason(record, step_limit),
+        "goal": goal,
     }
 
 
@@ -211,13 +282,15 @@ class RunData:
     folder: str
     step_limit: int
     records: tuple[EpisodeRecord, ...]
+    goals: dict[tuple[str, int], str] = field(default_factory=dict)  # the task descriptions
 
     def to_page(self, rules: TagRules) -> dict[str, Any]:
         rules = replace(rules, step_limit=self.step_limit)
         episodes = []
         for record in self.records:
             summary = episode_summary(record, rules)
-            summary["detail"] = pack(episode_detail(record))
+            goal = self.goals.get((record.task_id, record.variation))
+            summary["detail"] = pack(episode_detail(record, self.step_limit, goal))
             episodes.append(summary)
         return {"label": self.label, "agent": self.agent, "folder": self.folder,
                 "step_limit": self.step_limit, "episodes": episodes}  # fmt: skip

@@ -13,7 +13,7 @@ from omegaconf import OmegaConf
 from swiftsage.evaluate.config import ExplorerConfig
 from swiftsage.evaluate.explorer.data import RunData, page_data, representative
 from swiftsage.evaluate.explorer.tags import TagRules
-from swiftsage.evaluate.records import CONFIG_FILE, run_records
+from swiftsage.evaluate.records import CONFIG_FILE, read_goals, run_records
 
 PLACEHOLDER = "__EXPLORER_DATA__"
 
@@ -37,6 +37,7 @@ def load_run(folder: Path, episodes: set[tuple[str, int]] | None = None) -> RunD
         folder=str(folder),
         step_limit=int(config.eval.step_limit),
         records=tuple(representative(records)),
+        goals=read_goals(folder),
     )
 
 
@@ -60,8 +61,11 @@ def write_explorer(folder: Path, explorer: ExplorerConfig, compare: Iterable[Pat
 
 
 def write_index(path: Path, folders: Sequence[Path], explorer: ExplorerConfig, title: str) -> Path:
-    """One page over several runs (``recipe=report``): pick a run, diff against any other."""
-    return write_page(path, [load_run(f) for f in folders], explorer, title)
+    """One page over several runs (``recipe=report``): pick a run, diff against any other.
+    It opens on the first run that is not the oracle's (the oracle's tells least)."""
+    runs = [load_run(f) for f in folders]
+    runs.sort(key=lambda run: run.agent == "oracle")  # stable: the others keep their order
+    return write_page(path, runs, explorer, title)
 
 
 def oracle_runs(runs_root: Path) -> list[Path]:
