@@ -159,10 +159,14 @@ def test_template_mistakes_are_config_errors(prompt):
         SagePrompts(unknown).plan(memory)
 
 
-# Sage's options (typed by `schema`); the baselines' prompts are tested in test_baselines_parts
+# Sage's options (typed by `schemas/prompt/schema`); the baselines' prompts are tested in
+# test_baselines_parts
 SAGE_PROMPTS = sorted(
-    p.stem for p in (CONF / "prompt").glob("*.yaml") if "\n  - schema\n" in p.read_text()
+    p.stem
+    for p in (CONF / "prompt").glob("*.yaml")
+    if "\n  - /schemas/prompt/schema@_here_\n" in p.read_text()
 )
+assert SAGE_PROMPTS, "no Sage prompt option found"
 
 
 @pytest.mark.parametrize("option", SAGE_PROMPTS)
