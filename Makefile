@@ -77,5 +77,10 @@ bench-gpu: install  ## Swift on one GPU: training, propose; CTranslate2 float16 
 docs: install  ## build the docs site into site/ (mkdocs build --strict: a broken link fails)
 	$(VENV)/bin/mkdocs build --strict --site-dir site
 
-clean:  ## remove caches (keeps artifacts/ and .venv)
-	rm -rf .pytest_cache .ruff_cache .mypy_cache outputs site
+clean:  ## remove tool caches (keeps outputs/, artifacts/ and .venv)
+	rm -rf .pytest_cache .ruff_cache .mypy_cache site
+
+.PHONY: clean-results
+clean-results:  ## remove outputs/: every run's records, results and reports
+	@echo "removing outputs/ (every evaluation run's records and results; artifacts/ stays)"
+	rm -rf outputs

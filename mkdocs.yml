@@ -22,6 +22,7 @@ validation:
 nav:
   - Home: index.md
   - Getting started: getting-started.md
+  - "The first day: plans, checks, errors": first-run.md
   - Guide:
       - Data preparation and the v4 format: data.md
       - The ScienceWorld layer and validity: environment.md

@@ -22,17 +22,23 @@ paths:
 
 force: false      # redo a step even when its artifact already exists
 progress: true    # progress bars on long work
+preflight:
+  check_keys: true  # one 1-token call per paid LLM before the first stage (a rejected key fails then)
 
 hydra:
+  help:   # python run.py --help: swiftsage's groups, experiments and common overrides
+    app_name: swiftsage
+    template: ${swiftsage_help:}
   callbacks:
     sweep_summary:   # a multirun writes sweep.md / sweep.png (and a W&B run) at its folder
       _target_: swiftsage.evaluate.sweep.SweepSummary
   run:
     dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:
-    dir: ${paths.outputs}/multirun
+    dir: ${paths.outputs}/multirun/${hydra.runtime.choices.recipe}
     subdir: ${hydra.job.override_dirname}
   job:
     config:
       override_dirname:
-        exclude_keys: [paths.artifacts, paths.outputs, progress, force]
+        exclude_keys: [paths.artifacts, paths.outputs, progress, force, preflight.check_keys,
+                       recipe.dry_run]

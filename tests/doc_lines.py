@@ -17,7 +17,7 @@ CONF = ROOT / "conf"
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 FENCE = re.compile(r"^(\s*)```")
 INLINE = re.compile(r"`((?:python run\.py|make) [^`]+)`")
-FLAGS = {"-m", "--multirun", "--cfg", "job", "all", "hydra"}  # run.py's own flags
+FLAGS = {"-m", "--multirun", "--cfg", "job", "all", "hydra", "--help"}  # run.py's own flags
 
 
 def code_lines(text: str) -> list[str]:

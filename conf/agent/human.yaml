@@ -1,6 +1,6 @@
 # A person at the terminal (`recipe=play`); recorded like any agent's episodes.
 defaults:
-  - schema
+  - /schemas/agent/schema@_here_
   - _self_
 
 name: human

@@ -1,6 +1,6 @@
 # recipe=export: episodes as chat-format training data (docs/interfaces.md, Export).
 defaults:
-  - schema
+  - /schemas/export/schema@_here_
   - _self_
 
 name: default

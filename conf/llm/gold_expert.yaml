@@ -3,7 +3,7 @@
 # path, found among the prepared trajectories from the prompt's task and history. Offline,
 # no key; it reads the sage_paper prompt layout and assumes the easy setting.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: gold_expert

@@ -4,7 +4,7 @@
 # (from the previous round's Swift, on the oracle data mixed with every harvest so far) →
 # evaluate (the new Swift inside the same agent, on the prepared dev variations).
 defaults:
-  - /improve: schema
+  - /schemas/improve/schema@improve
   - _self_
 
 recipe:

@@ -1,7 +1,7 @@
 # `recipe=serve`: ScienceWorld behind AgentGym's `agentenv-sciworld` HTTP API, on our
 # deterministic worlds (env/: env.num_workers JVMs, the worlds spread over them).
 defaults:
-  - schema
+  - /schemas/serve/schema@_here_
   - _self_
 
 host: 127.0.0.1        # this machine only; 0.0.0.0 exposes the worlds to the network

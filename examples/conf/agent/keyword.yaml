@@ -1,7 +1,7 @@
 # The tutorial agent (examples/agents/keyword.py): the valid action sharing the most words
 # with the task, never one of its last `memory` actions. No Swift, no LLM.
 defaults:
-  - schema
+  - /schemas/agent/schema@_here_
   - _self_
 
 name: keyword

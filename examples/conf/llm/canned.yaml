@@ -1,7 +1,7 @@
 # A provider of our own (examples/llm/canned.py), served in-process: litellm sends every
 # model named canned/<anything> to it. No key, no network.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: canned

@@ -1,7 +1,7 @@
 # A model served on this machine by any OpenAI-compatible server (vLLM, llama.cpp's
 # llama-server, LM Studio, a LiteLLM proxy): `openai/<served name>` at its /v1 address.
 defaults:
-  - schema
+  - /schemas/llm/schema@_here_
   - _self_
 
 name: local_server

@@ -18,6 +18,7 @@ from omegaconf.errors import OmegaConfBaseException
 from swiftsage.agents.config import AGENT_SCHEMAS, AgentConfig, SwitchConfig
 from swiftsage.agents.factory import PromptOption, RunParts
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
+from swiftsage.config.overrides import unknown_keys
 from swiftsage.config.paths import dataset_dir, runs_dir, swift_dir, trajectory_store_dir
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
@@ -57,7 +58,14 @@ def typed(node: DictConfig, schemas: Sequence[type[T]], group: str) -> T:
     """``node`` as its schema object. A composed node already has its schema; a saved
     (plain) one is merged into the one of ``schemas`` whose fields are its keys (those of
     :data:`ADDED_KEYS` it may lack)."""
-    if OmegaConf.get_type(node) in schemas:
+    composed = OmegaConf.get_type(node)
+    if composed is not None and composed in schemas:
+        unknown = unknown_keys(node, composed, group)  # e.g. added with `+`
+        if unknown:
+            raise ConfigError(
+                f"unknown key(s) {', '.join(unknown)}: {group}'s schema "
+                f"{composed.__name__} has no such setting"
+            )
         return OmegaConf.to_object(node)  # type: ignore[return-value]
     keys = set(node)
     for schema in schemas:
@@ -89,6 +97,7 @@ class RunConfig:
     outputs: Path
     force: bool
     progress: bool
+    check_keys: bool  # preflight: one 1-token call per paid LLM before the first stage
     env: EnvConfig
     data: DataConfig
     model: ModelConfig
@@ -110,6 +119,7 @@ class RunConfig:
             outputs=Path(cfg.paths.outputs),
             force=bool(cfg.force),
             progress=bool(cfg.progress),
+            check_keys=bool(cfg.get("preflight", {}).get("check_keys", True)),
             env=typed(cfg.env, [EnvConfig], "env"),
             data=typed(cfg.data, [DataConfig], "data"),
             model=typed(cfg.model, [ModelConfig], "model"),

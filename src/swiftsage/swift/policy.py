@@ -14,7 +14,13 @@ from swiftsage.data.config import DataConfig
 from swiftsage.data.formats import ExecutedStep
 from swiftsage.errors import ConfigError
 from swiftsage.hashing import config_hash
-from swiftsage.swift.artifact import MissingArtifactError, check_trained_for, is_artifact, read_meta
+from swiftsage.swift.artifact import (
+    MissingArtifactError,
+    check_trained_for,
+    corrupt_artifact,
+    is_artifact,
+    read_meta,
+)
 from swiftsage.swift.backbone import Pretrained, load_pretrained, load_pretrained_tokenizer
 from swiftsage.swift.config import CT2Config, ModelConfig, SwiftRuntime
 from swiftsage.swift.context import ContextBuilder
@@ -98,7 +104,10 @@ class SwiftPolicy:
         )
         settings.setdefault("max_source_length", meta.max_source_length)
         if runtime is SwiftRuntime.torch:
-            model, tokenizer = load_pretrained(Path(path))
+            try:
+                model, tokenizer = load_pretrained(Path(path))
+            except Exception as err:  # safetensors, torch and tokenizers raise their own types
+                raise corrupt_artifact(Path(path), err) from err
             return cls.on_torch(model, tokenizer, contexts, device=device, **settings)
         source = {"artifact": Path(path).name, "files": artifact_fingerprint(Path(path))}
         tokenizer = load_pretrained_tokenizer(Path(path))
