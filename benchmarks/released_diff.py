@@ -220,6 +220,12 @@ def main() -> None:
     parser.add_argument(
         "--variations", type=int, default=2, help="test variations per task (rule level)"
     )
+    parser.add_argument(
+        "--states-per-path",
+        type=int,
+        default=15,
+        help="states compared per gold path, spread along it (rule level)",
+    )
     parser.add_argument("--workers", type=int, default=2, help="simulators recording states")
     parser.add_argument("--steps", type=int, default=40, help="steps per episode (sequences)")
     parser.add_argument("--react-tasks", nargs="*", default=["4-2", "6-2", "3-1"])

@@ -56,19 +56,29 @@ class State:
     history: list[tuple[str, str, float, float, str | None]]  # action, obs, score, reward, room
 
 
-def record_states(session: Any, job: tuple[str, int]) -> list[State]:
-    """The states along one gold path (a pool job); the path ends where the simulator
-    rejects a gold action."""
-    task_id, variation = job
-    view = start_episode(session, EpisodeSpec(task_id, variation, "easy", 10_000, gold_path=True))
+def sampled(length: int, count: int) -> set[int]:
+    """``count`` indices spread evenly over ``range(length)`` (all of them when fewer)."""
+    if length <= count:
+        return set(range(length))
+    return {round(i * (length - 1) / (count - 1)) for i in range(count)} if count > 1 else {0}
+
+
+def record_states(session: Any, job: tuple[str, int, int]) -> list[State]:
+    """Up to ``per_path`` states spread along one gold path (a pool job); the valid list is
+    computed only there. The path ends where the simulator rejects a gold action."""
+    task_id, variation, per_path = job
+    spec = EpisodeSpec(task_id, variation, "easy", 10_000, gold_path=True)
+    view = start_episode(session, spec)
     gold = list(view.gold_actions or ())
+    keep = sampled(len(gold), per_path)
     view = replace(view, gold_actions=None)
     states, history = [], []
-    for action in gold:
-        states.append(State(task_id, variation, view, action, list(history)))
+    for index, action in enumerate(gold):
+        if index in keep:
+            states.append(State(task_id, variation, view, action, list(history)))
         room = current_room(view.look)
         before = view.score
-        view = take_step(session, StepRequest(action))
+        view = take_step(session, StepRequest(action, want_valid=index + 1 in keep))
         if view.observation == REJECTED or view.done:
             break
         history.append(
@@ -608,7 +618,9 @@ def rules(rel: Released, args: argparse.Namespace) -> None:
         found = {r.key: r.value for r in pool.map_unordered(test_variations, lookups)}
         variations = {t: v for t, (v, _) in found.items()}
         numbers = {t: n for t, (_, n) in found.items()}
-        jobs = [((t, v), (t, v)) for t in args.tasks for v in variations[t] or ()]
+        jobs = [
+            ((t, v), (t, v, args.states_per_path)) for t in args.tasks for v in variations[t] or ()
+        ]
         for result in pool.map_unordered(record_states, jobs):
             if not result.ok:
                 print(f"  gold path {result.key} failed: {result.error.strip().splitlines()[-1]}")
