@@ -38,6 +38,10 @@ STUBBED = (
 )
 
 
+class EnoughSteps(BaseException):
+    """Raised when the released loop sends one step more than the harness wants."""
+
+
 class SageCalled(BaseException):
     """Raised where the released arbitration would ask the LLM (``fast_action``: its hint)."""
 
@@ -167,7 +171,8 @@ class SessionEnv:
     Loads as our runner loads (deterministic world, no gold path generated, since the
     oracle's search would draw from the world's random generator), and ``reset`` returns
     the loaded look without stepping ``look around`` (our runner does not step it either).
-    Every step sent is kept in :attr:`sent` (an ambiguity's ``0`` folded into its step).
+    Every step sent is kept in :attr:`sent` (an ambiguity's ``0`` folded into its step);
+    the step after ``max_sent`` raises :class:`EnoughSteps`.
     """
 
     def __init__(
@@ -175,9 +180,11 @@ class SessionEnv:
         session: ScienceWorldSession,
         step_limit: int,
         on_step: Callable[[str, str], None] | None = None,
+        max_sent: int | None = None,
     ) -> None:
         self.session = session
         self.envStepLimit = step_limit
+        self.max_sent = max_sent
         self.on_step = on_step
         self.sent: list[tuple[str, str]] = []  # (action, observation)
         self._names = [str(n) for n in session._call("getTaskNames")]
@@ -215,8 +222,11 @@ class SessionEnv:
         }
 
     def step(self, action: str) -> tuple[str, int, bool, dict[str, Any]]:
+        folded = action == "0" and self.sent and self.sent[-1][1].startswith(AMBIGUITY_PREFIX)
+        if not folded and self.max_sent is not None and len(self.sent) >= self.max_sent:
+            raise EnoughSteps
         record = self.session.step(action, resolve_ambiguity=False)
-        if action == "0" and self.sent and self.sent[-1][1].startswith(AMBIGUITY_PREFIX):
+        if folded:
             self.sent[-1] = (self.sent[-1][0], record.observation)
         else:
             self.sent.append((action, record.observation))

@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from released_code import Released, SessionEnv
+from released_code import EnoughSteps, Released, SessionEnv
 from released_script import first_difference, react_reply, sage_reply, swift_beams
 
 STEP_HEADER = "-" * 50 + "Variation: "
@@ -47,12 +47,18 @@ class Compared:
 
     @property
     def first_swift_input(self) -> int | None:
-        return first_difference(self.ours.swift_inputs, self.released.swift_inputs)
+        """The first differing Swift input; an input asked again with no step between
+        counts once (our agent reuses the beams; the released loop asks the model again)."""
+        return first_difference(_once(self.ours.swift_inputs), _once(self.released.swift_inputs))
 
     @property
     def identical(self) -> int:
         first = self.first_step
         return len(self.ours.steps) if first is None else first
+
+
+def _once(inputs: list[str]) -> list[str]:
+    return [x for i, x in enumerate(inputs) if i == 0 or inputs[i - 1] != x]
 
 
 class _Current:
@@ -169,6 +175,8 @@ def run_released_swiftsage(
     with tempfile.TemporaryDirectory() as out:
         try:
             fs.eval(_released_args(rel, variation, step_limit, out), task_num, log)
+        except EnoughSteps:
+            pass
         except Exception as err:  # reported with the episode, the others go on
             played.error = f"{type(err).__name__}: {err}"
     return played
@@ -211,6 +219,8 @@ def run_released_react(
         }
         try:
             module.eval(args, task_num, _Quiet())
+        except EnoughSteps:
+            pass
         except Exception as err:
             played.error = f"{type(err).__name__}: {err}"
     return played
