@@ -164,6 +164,7 @@ def inline(rel: Released) -> dict[str, Callable[..., Any]]:
         loop, "action_candidate_v2 = obs_buffer[action_ind]", "action_candidate_v2 = None if"
     )
     trials = _block(loop, "action_trials = [action_candidate]", "action_trials.sort(")
+    wait = _block(loop, 'if step > 3 and recent_actions[-1] == "wait"', 'action = "wait"')
     parse = _block(
         utils, "def post_process(response_next_actions):", "return real_action_list, guess_obs_list"
     )
@@ -180,6 +181,14 @@ def gate(action, focus_on_done, consecutive_system2, system_2_focused,
 {textwrap.indent(gate, "        ")}
         allowed = True
     return allowed, system_2_focused, system_1_focused_trial
+
+def waits(step, recent_actions, recent_looks_flatten):
+    action = None
+{textwrap.indent(wait, "    ")}
+    return action == "wait"
+
+def stagnates(score, recent_reward):
+    return {_condition(loop, "if score < 0 or (len(recent_reward)>=100")}
 
 def guessed(obs_buffer, action_ind, action_candidate):
 {textwrap.indent(guess, "    ")}
@@ -596,6 +605,41 @@ def _compare_parse(
         )
 
 
+def _compare_counters(ns: dict[str, Any], ours: Ours, tallies: Any) -> None:
+    """The rules of the loop's counters, on every combination of small values."""
+    from swiftsage.rules.switching import force_flags, stagnated, waits_again
+
+    sw = ours.switch
+    for idle, failed, focused, attempts, consecutive in _grid(
+        (0, 1, 2, 3), (0, 1, 2, 3), (False, True), (0, 1, 2), (0, 1, 2, 3)
+    ):
+        theirs = ns["force"](idle, ["x"] * failed, focused, attempts, consecutive, Log())
+        f = force_flags(idle, failed, focused, attempts, consecutive, sw)
+        tallies["B7 force flags"].add(
+            theirs == (f.swift, f.sage),
+            "different flags",
+            f"idle {idle}, failed {failed}, sage focused {focused}, swift focus attempts "
+            f"{attempts}, consecutive Sage {consecutive}: released {theirs}, ours "
+            f"{(f.swift, f.sage)}",
+        )
+    for step, last, before, same_look in _grid(
+        range(7), ("wait", "wait1", "look around"), ("wait", "open door"), (False, True)
+    ):
+        actions = ["look around", before, last]
+        looks = ["a", "a" if same_look else "b"]
+        tallies["B3 double wait"].add(
+            ns["waits"](step, actions, looks) == waits_again(step, actions, looks)
+        )
+    for length in (50, 99, 100, 101, 150):
+        for zeros in (10, 29, 30, 31, 60):
+            rewards = [0.0] * length
+            if zeros < length:
+                rewards[length - zeros - 1] = 0.1
+            tallies["B14 stagnation stop"].add(
+                ns["stagnates"](0, rewards) == stagnated(rewards, 100, 30)
+            )
+
+
 def print_table(tallies: dict[str, Tally], states: int, seconds: float) -> None:
     print(f"\nRule level: {states:,} recorded states ({seconds:.0f} s)\n")
     print("| rule | cases | agree |\n|---|---:|---:|")
@@ -633,4 +677,5 @@ def rules(rel: Released, args: argparse.Namespace) -> None:
                 f"({time.perf_counter() - start:.0f} s)",
                 flush=True,
             )
+    _compare_counters(ns, ours, tallies)
     print_table(dict(tallies), states, time.perf_counter() - start)
