@@ -14,6 +14,7 @@ import copy
 import random
 import textwrap
 import time
+import types
 from collections import defaultdict
 from collections.abc import Callable
 from dataclasses import dataclass, field, replace
@@ -239,15 +240,19 @@ class Ours:
         )
 
     def valid(self, state: State, listed: list[str]) -> Callable[[str], bool]:
-        """The SwiftSage agent's "∈ V" in this state, as the agent builds it."""
-        from swiftsage.agents.released import in_v
+        """The SwiftSage agent's "∈ V" in this state (``agent.validity`` of the preset), as
+        the agent itself builds it."""
+        if not hasattr(self, "_swiftsage"):
+            from swiftsage.agents.swiftsage import build_swiftsage
 
-        def keeps(action: str) -> bool:
-            return action in filter_valid_actions(
-                [action], state.task_id, desc(state), self.switch.valid_filter
+            run = compose_run("agent=swiftsage", "switch=original", "prompt=sage_original")
+            self._swiftsage = build_swiftsage(
+                _NoContexts(), _NoSage(), run.switch, run.agent.stop, validity=run.agent.validity
             )
-
-        return in_v(listed, state.view, keeps)
+        agent = self._swiftsage
+        agent.view = state.view
+        agent.state = types.SimpleNamespace(task_id=state.task_id, task=desc(state))
+        return agent._in_v(listed)
 
     def first_pick(self, state: State, predictions: list[str], recorded: list[str]) -> str | None:
         """The Swift-only agent's decision (agent/rules=swift_only_original) on
@@ -262,6 +267,10 @@ class Ours:
         agent.recorded.actions = list(recorded)
         decision = agent.act(state.view, predictions)
         return None if decision.end_episode else str(decision.action)
+
+
+class _NoSage:
+    prompt = types.SimpleNamespace(select="unused")
 
 
 class _NoContexts:
@@ -567,8 +576,13 @@ def _compare_first_pick(
         if mine is None:  # our loop stop ended the episode first
             continue
         kind = "different pick"
-        if theirs != mine and len(theirs) == len(mine):
-            kind = "tie of equal length (set order)"
+        words = set(predictions[0].split(" "))
+        if (
+            len(theirs) == len(mine)
+            and len(words & set(theirs.split(" "))) == len(words & set(mine.split(" ")))
+            and mine in FakeEnv(state.view).getValidActionObjectCombinations()
+        ):
+            kind = "tie: equal length and shared words (set order)"
         tallies["baselines' first pick (findValidActionNew)"].add(
             theirs == mine,
             kind,

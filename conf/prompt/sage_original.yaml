@@ -1,4 +1,4 @@
-# Sage's prompts with the released SwiftSage code's structure (ORIGINAL_CODE.md C1-C9): the
+# Sage's prompts with the released SwiftSage code's structure (docs/released-code.md#c1 to #c9): the
 # parts, their order, what each includes, the history condensation, the answer parser, the
 # re-prompt and the buffer-repair selection follow the released code (quirks flagged as
 # [Q-n] under `original`); every word is our own. Each prompt is a single user message.
@@ -21,6 +21,12 @@ demos:
   go_as_teleport: true    # the released demonstrations teleport (evaluation uses `easy`)
   collapse_pairs: true    # "repeat the previous two actions N more times" lines (C4)
   observation_chars: 200
+
+# The released parser's rules are the schema's defaults (OriginalConfig, sage/config.py),
+# except these two, whose defaults keep the behaviour runs had before they were named
+original:
+  formal_keeps_spaces: true   # C6.4: `focus on a  b` → `FOCUS(a  b)`, its spaces as written
+  formal_literals: {"CHOOSE(0)": "0", "CHOOSE(1)": "1"}   # C6.3/C6.4, tried first both ways
 
 # The formal types the released parser reads (recover_action, DU:477-521) and writes back
 # (formalize_action, DU:523-559), with their names and aliases as written there (matched

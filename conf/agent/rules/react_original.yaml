@@ -1,4 +1,4 @@
-# ReAct as the released code ran it (ORIGINAL_CODE.md F3, baselines/eval_agent_react.py with
+# ReAct as the released code ran it (docs/released-code.md#f3, baselines/eval_agent_react.py with
 # run_eval_react.sh): prompt=react_original (one growing transcript, one line at temperature
 # 0), the released grounding (F0) by shared words, thoughts as recorded turns [Q-32], the
 # loop stop, 100 moves and 200 turns.
@@ -10,6 +10,7 @@ defaults:
 name: react_original
 step_limit: 100
 resolve_ambiguity: false
+validity: listed             # the released code tested membership in its lists
 max_thoughts: null           # any number of thoughts in a row
 think_turns_count: true      # [Q-32]
 max_turns: 200               # max_steps = 2 × env_step_limit, thoughts included

@@ -1,4 +1,4 @@
-"""The released code's reading of a grounding answer (ORIGINAL_CODE.md C6, EU:533-570).
+"""The released code's reading of a grounding answer (docs/released-code.md#c6, EU:533-570).
 
 Only the first lines are read [Q-20]; a ``repeat`` line repeats the last actions, and the
 observations the LLM guessed are repeated three at a time [Q-21]; an action is the text
@@ -24,6 +24,9 @@ def recover_action(formal: str, table: ActionTable, *, case_sensitive: bool = Tr
     argument, or none for ``NAME()``. Arguments keep their case and spacing.
     """
     text = formal.strip()
+    literal = table.literal_action(text)
+    if literal is not None:
+        return literal
     if "(" not in text or not text.endswith(")"):
         return None
     name, inner = text[: text.index("(")], text[text.index("(") + 1 : -1]

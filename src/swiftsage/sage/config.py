@@ -56,7 +56,7 @@ class DemoConfig:
     """Few-shot demonstrations: oracle trajectories of the task type (train split only).
 
     ``single``: tasks given one demonstration whatever ``count`` says (``original``: the
-    four tasks the released demonstrations cover once, ORIGINAL_CODE.md C4).
+    four tasks the released demonstrations cover once, docs/released-code.md#c4).
     """
 
     count: int = 1  # demonstrations per prompt (0: none)
@@ -78,7 +78,7 @@ class Replacement:
 
 @dataclass
 class LookConfig:
-    """``clean_look`` (ORIGINAL_CODE.md C5): a room description for the prompts."""
+    """``clean_look`` (docs/released-code.md#c5): a room description for the prompts."""
 
     cut_at: str = "You also see:"  # C5.1: everything from here on goes (the doors)
     container_marker: str = "In it, you see:"  # C5.3: such lines stay in full mode only
@@ -163,7 +163,7 @@ class SelectConfig:
 
 @dataclass
 class OriginalConfig:
-    """The released code's prompt and parser rules (ORIGINAL_CODE.md C1–C9)."""
+    """The released code's prompt and parser rules (docs/released-code.md#c1 to #c9)."""
 
     look: LookConfig = field(default_factory=LookConfig)
     plan: PlanHistoryConfig = field(default_factory=PlanHistoryConfig)
@@ -174,6 +174,14 @@ class OriginalConfig:
     placeholder: Replacement = field(
         default_factory=lambda: Replacement("look around", "N/A")
     )  # the history's seed entry (A4.6): its action and observation; skipped in prompts
+    # the next two default to what runs did before the rules were named (their folders
+    # stay); prompt=sage_original sets the released values
+    # C6.4: formal actions keep an action's spaces as written (data_utils.py:523-559 matches
+    # its patterns on the raw string); false: runs of spaces collapse to one
+    formal_keeps_spaces: bool = False
+    # C6.3/C6.4: whole formal actions and the ScienceWorld input each stands for, tried
+    # first both ways (data_utils.py:479-480, 525-526: CHOOSE(0) ↔ 0, CHOOSE(1) ↔ 1)
+    formal_literals: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass
