@@ -6,7 +6,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "benchmarks"))
 
-from released_script import (  # noqa: E402
+from released_script import (
     first_difference,
     objects_of,
     rooms_of,
