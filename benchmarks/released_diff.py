@@ -124,13 +124,17 @@ def _released_episodes(
     """The released loop's episodes (SwiftSage, or ReAct on ``--react-tasks``)."""
     from swiftsage.env.session import ScienceWorldSession, jvm_options
 
-    session = ScienceWorldSession(jvm_options(compose_run().env))
+    options = jvm_options(compose_run().env)
+    tasks = args.react_tasks if react else args.tasks
+    with ScienceWorldSession(options) as lookup:
+        numbers = released_task_numbers(lookup)
+        variations = test_variations(lookup, tasks, 1)
+    episodes = [(t, variations[t][0]) for t in tasks if variations[t]]
+    # a fresh JVM that loads what our runner's worker loads, in the same order: names the
+    # simulator gives to look-alike objects depend on the worlds its JVM created before
+    session = ScienceWorldSession(options)
     played: dict[Any, Played] = {}
     try:
-        numbers = released_task_numbers(session)
-        tasks = args.react_tasks if react else args.tasks
-        variations = test_variations(session, tasks, 1)
-        episodes = [(t, variations[t][0]) for t in tasks if variations[t]]
         start = time.perf_counter()
         for task_id, variation in episodes:
             env = SessionEnv(session, MOVES, max_sent=args.steps)
