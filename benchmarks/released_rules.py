@@ -226,11 +226,9 @@ class Ours:
         run = compose_run("agent=swiftsage", "switch=original", "prompt=sage_original")
         self.switch = run.switch.original
         self.prompt = run.prompt
-        from swiftsage.sage.actions import ActionTable
+        from swiftsage.sage.original import released_table
 
-        self.table = ActionTable(
-            run.prompt.action_types, case_sensitive=run.prompt.original.answer.case_sensitive
-        )
+        self.table = released_table(run.prompt)  # the grounding prompt's table
         swift_only = compose_run("agent=swift_only", "agent/rules=swift_only_original")
         self.swift_only_agent = swift_only.agent
 
