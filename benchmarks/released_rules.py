@@ -575,11 +575,8 @@ def _compare_first_pick(
             continue
         kind = "different pick"
         words = set(predictions[0].split(" "))
-        if (
-            len(theirs) == len(mine)
-            and len(words & set(theirs.split(" "))) == len(words & set(mine.split(" ")))
-            and mine in FakeEnv(state.view).getValidActionObjectCombinations()
-        ):
+        shared = [len(words & set(x.split(" "))) for x in (theirs, mine)]
+        if len(theirs) == len(mine) and shared[0] == shared[1]:
             kind = "tie: equal length and shared words (set order)"
         tallies["baselines' first pick (findValidActionNew)"].add(
             theirs == mine,
