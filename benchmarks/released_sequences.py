@@ -32,6 +32,7 @@ class Played:
     swift_inputs: list[str] = field(default_factory=list)
     sage_calls: int = 0
     error: str | None = None
+    notes: list[str] = field(default_factory=list)  # the released log, our steps' info
 
 
 @dataclass
@@ -93,6 +94,7 @@ class ModuleLog:
 
     def info(self, message: Any) -> None:
         text = str(message)
+        self.messages.append(text)
         if text.startswith(STEP_HEADER):
             self.looks.append(self.env.look_now)
             r, looks = self.recorded, self.looks
@@ -175,10 +177,12 @@ def run_released_swiftsage(
     with tempfile.TemporaryDirectory() as out:
         try:
             fs.eval(_released_args(rel, variation, step_limit, out), task_num, log)
+            played.notes = log.messages
         except EnoughSteps:
             pass
         except Exception as err:  # reported with the episode, the others go on
             played.error = f"{type(err).__name__}: {err}"
+        played.notes = log.messages
     return played
 
 
@@ -316,6 +320,7 @@ def run_ours(
                 [(s.executed, s.module if modules else "") for s in record.steps], swift.inputs
             )
             p.sage_calls = llm_calls[0] - before
+            p.notes = [f"{s.executed} {s.info}" for s in record.steps]
             p.error = record.error.strip().splitlines()[-1] if record.error else None
             played[(task_id, variation)] = p
     return played
