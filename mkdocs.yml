@@ -48,6 +48,7 @@ nav:
       - Reproduce a paper row: tutorials/reproduce-row.md
   - Reference:
       - The released code: released-code.md
+      - The released code, side by side: released-diff.md
       - Architecture: architecture.md
       - Benchmarks: benchmarks.md
       - Testing and checks: testing.md

@@ -1,6 +1,8 @@
 """The released code's SwiftSage (switch=original) on real ScienceWorld episodes, with
 scripted Swift beams and the real litellm client talking to the scripted LLM server."""
 
+from dataclasses import replace
+
 import pytest
 
 from episodes import start_for
@@ -297,3 +299,20 @@ def test_a_wait_that_changed_nothing_is_waited_again_and_steps_are_capped(sessio
         and "candidates_valid" not in again.info
     )
     assert episode.step(["look at chair"]).end_episode == "max_steps"
+
+
+def test_a_blind_trial_is_judged_by_the_simulators_first_answer():
+    from swiftsage.agents.released import _first_answer
+    from swiftsage.env.records import StepRecord
+    from swiftsage.env.view import EnvView
+
+    asked = "Ambiguous request: Please enter the number for the action you intended"
+    answered = "The table is not something that can be activated."
+    step = StepRecord("activate table", answered, 0, 0, False, 2, "foundry", "", "",
+                      ambiguity=asked, ambiguity_choice="0")  # fmt: skip
+    view = EnvView("t", step.observation, "l", "i", 0, False, 2, (), step=step)
+    assert _first_answer(view) == asked  # judged as the released buffer judged it (EA:292-317)
+    plain = EnvView(
+        "t", "It is now on.", "l", "i", 0, False, 2, (), step=replace(step, ambiguity=None)
+    )
+    assert _first_answer(plain) == "It is now on."

@@ -81,6 +81,13 @@ def in_v(
     return valid
 
 
+def _first_answer(view: EnvView) -> str:
+    """The simulator's first answer to the step: its "Ambiguous request" prompt when it asked
+    one (the released buffer judged a blind trial by it, EA:292-317, before answering 0)."""
+    step = view.step
+    return step.ambiguity if step is not None and step.ambiguity else view.observation
+
+
 @dataclass
 class _Swift:
     context: str
@@ -385,11 +392,12 @@ class ReleasedSwiftSage:
                     event = self._event(entry, trial, "blind")
                     view = yield _Send(self._decision(trial, "sage", **event))
                     self.view = view
-                    if not self._failed(view.observation):
+                    answer = _first_answer(view)
+                    if not self._failed(answer):
                         self._buffer_executed = True
                         return self._take(index, removed, entry, trial, None)
                     if trial == action:
-                        s.failed_messages.append(f"(in {room}) [{trial}] --> {view.observation}")
+                        s.failed_messages.append(f"(in {room}) [{trial}] --> {answer}")
                 s.failed_counts[action] += 1
             picked = self._reselect(action, guess, valid, listed)
             if picked is not None:
