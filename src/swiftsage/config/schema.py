@@ -23,7 +23,7 @@ from swiftsage.baselines.config import (
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
-from swiftsage.llm.config import LLMConfig
+from swiftsage.llm.config import CTranslate2RuntimeConfig, LLMConfig, TransformersRuntimeConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.swift.config import ModelConfig
 
@@ -38,6 +38,9 @@ def register_schemas() -> None:
     store.store(group="switch", name="schema", node=SwitchConfig)
     store.store(group="explorer", name="schema", node=ExplorerConfig)
     store.store(group="llm", name="schema", node=LLMConfig)
+    # the in-process runtimes of llm=smollm2_local (llm/runtime/)
+    store.store(group="llm/runtime", name="ctranslate2_schema", node=CTranslate2RuntimeConfig)
+    store.store(group="llm/runtime", name="transformers_schema", node=TransformersRuntimeConfig)
     store.store(group="prompt", name="schema", node=PromptConfig)
     store.store(group="prompt", name="saycan_schema", node=SayCanPromptConfig)
     store.store(group="prompt", name="react_schema", node=ReActPromptConfig)  # and Reflexion

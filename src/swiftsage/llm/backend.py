@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from swiftsage.errors import ConfigError
+from swiftsage.hashing import config_hash
 from swiftsage.llm.activity import ACTIVITY
 from swiftsage.llm.budget import Budget
 from swiftsage.llm.cache import CachedResponse, ResponseCache, cache_key
@@ -86,6 +87,14 @@ def _retry_after(err: Exception) -> float | None:
         return None
 
 
+def _cache_model(cfg: LLMConfig) -> str:
+    """The model name cached answers are keyed under: an in-process provider's settings
+    (its runtime and weights' type) are part of it, since they change the answers."""
+    if cfg.custom_provider is None:
+        return cfg.model
+    return f"{cfg.model}@{config_hash(cfg.custom_provider)}"
+
+
 class LLM:
     """``complete(messages, **params) -> Completion``: text plus a :class:`CallRecord`.
 
@@ -111,6 +120,7 @@ class LLM:
         cache: ResponseCache | None = None,
         budget: Budget | None = None,
         cache_only: bool = False,
+        cache_model: str | None = None,
     ) -> None:
         if max_tokens < 1 or timeout_s <= 0 or temperature < 0:
             raise ConfigError(
@@ -131,6 +141,7 @@ class LLM:
         self.cache = cache
         self.budget = budget
         self.cache_only = cache_only
+        self.cache_model = cache_model or model  # the name cached answers are keyed under
 
     @classmethod
     def from_config(cls, cfg: LLMConfig, *, budget_ledger: Path | None = None) -> LLM:
@@ -167,6 +178,7 @@ class LLM:
             cache=ResponseCache(Path(cfg.cache_dir)) if cfg.cache else None,
             budget=budget,
             cache_only=cache_only,
+            cache_model=_cache_model(cfg),
         )
 
     def __repr__(self) -> str:  # never shows the key
@@ -182,7 +194,7 @@ class LLM:
         params = {**self.params, **params}
         key = None
         if self.cache is not None and params.get("temperature", 0) == 0 and params.get("n", 1) == 1:
-            key = cache_key(self.model, sent, params)
+            key = cache_key(self.cache_model, sent, params)
             start = time.perf_counter()
             hit = self.cache.get(key)
             if hit is not None:

@@ -57,3 +57,21 @@ class LLMConfig:
     budget: BudgetConfig = field(default_factory=BudgetConfig)
     # a litellm custom provider (``_target_`` node) serving ``model``'s provider prefix in-process
     custom_provider: dict[str, Any] | None = None
+
+
+@dataclass
+class CTranslate2RuntimeConfig:
+    """``llm/runtime=ctranslate2``: the local GGUF converted once, decoded by CTranslate2."""
+
+    _target_: str = MISSING
+    converted_dir: str = "${paths.artifacts}/llm_local"
+    compute_type: str = "int8"  # the weights' type; float32 writes transformers' tokens
+    threads: int = 0  # CTranslate2 threads per generation (0: every core)
+
+
+@dataclass
+class TransformersRuntimeConfig:
+    """``llm/runtime=transformers``: the GGUF dequantised by transformers, ``generate``."""
+
+    _target_: str = MISSING
+    threads: int | None = None  # torch threads while generating (null: the process's)
