@@ -27,6 +27,8 @@ hydra:
   callbacks:
     sweep_summary:   # a multirun writes sweep.md / sweep.png (and a W&B run) at its folder
       _target_: swiftsage.evaluate.sweep.SweepSummary
+    stage_times:     # … and prints the wall time of every job's stages (stages.md)
+      _target_: recipes.stages.StageSummary
   run:
     dir: ${paths.outputs}/${hydra:runtime.choices.recipe}/${now:%Y-%m-%d_%H-%M-%S}
   sweep:

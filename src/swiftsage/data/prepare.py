@@ -30,7 +30,7 @@ class PreparedData:
     path: Path
     dataset: DatasetDict
     stats_table: str
-    report: CollectReport | None
+    report: CollectReport | None  # None: an earlier run's dataset was reused
 
 
 def _validate(data: DataConfig) -> None:
