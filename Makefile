@@ -38,7 +38,8 @@ browser:  ## Debian's chromium + chromium-driver (/usr/bin/chromium) for the bro
 	  fi; \
 	fi
 
-quickstart: install  ## install, then run the main job offline on CPU
+# no browser here: only the explorer's browser test (make test, make browser) needs one
+quickstart: $(STAMP)  ## install (no browser), then run the main job offline on CPU
 	$(PY) run.py +experiment=quickstart
 
 test: install  ## install, then run the default test suite, both tiers (10–16 min on 2 cores)
