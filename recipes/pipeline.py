@@ -8,6 +8,7 @@ from omegaconf import DictConfig
 
 from recipes.evaluate import evaluate_stage, run_identity
 from recipes.prepare import prepare_run
+from recipes.stages import Outcome, StageClock
 from recipes.train import train_run
 from swiftsage.agents.config import Part
 from swiftsage.config.paths import run_folder
@@ -27,20 +28,32 @@ def pipeline_stages(run: RunConfig) -> list[Stage]:
 
 def pipeline(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> EvalRun | None:
     """Each stage is skipped when the artifact its config hashes to already exists; the
-    plan and the checks of every stage come before the first (``dry_run``: only they)."""
+    plan and the checks of every stage come before the first (``dry_run``: only they);
+    each stage prints its wall time and whether it was reused."""
     run = RunConfig.of(cfg)
     stages = pipeline_stages(run)
     folder, _ = run_folder(run.outputs, run.agent.name, run_identity(cfg))
     if not begin(run, "pipeline", stages, eval_folder=folder, dry_run=dry_run):
         return None
+    clock = StageClock(output_dir)
     if Stage.prepare in stages:
-        prepare_run(run)
+        with clock.stage("prepare") as stage:
+            if prepare_run(run).report is None:
+                stage.outcome = Outcome.reused
     if Stage.train in stages:
-        train_run(run, output_dir / "train")
-    result = evaluate_stage(cfg, output_dir)
+        with clock.stage("train") as stage:
+            if not train_run(run, output_dir / "train").trained:
+                stage.outcome = Outcome.reused
+    with clock.stage(f"evaluate {run.agent.name}") as stage:
+        result = evaluate_stage(cfg, output_dir)
+        if result.summary.skipped:
+            played = result.summary.finished + result.summary.errors
+            stage.outcome = Outcome.resumed if played else Outcome.reused
     report = render_report(run.runs, eval_name=run.eval.name)
     if report:
         (output_dir / "report.md").write_text(report)
         print("All runs of this evaluation so far:\n")
         print(report)
+    print("This job's stages (wall time):\n")
+    print(clock.table())
     return result

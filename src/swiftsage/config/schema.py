@@ -25,7 +25,7 @@ from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.evaluate.config import EvalConfig, ExplorerConfig, ExportConfig
 from swiftsage.improve.config import ImproveConfig
-from swiftsage.llm.config import LLMConfig
+from swiftsage.llm.config import CTranslate2RuntimeConfig, LLMConfig, TransformersRuntimeConfig
 from swiftsage.sage.config import PromptConfig
 from swiftsage.serve.config import ServeConfig
 from swiftsage.swift.config import ModelConfig
@@ -43,6 +43,11 @@ GROUP_SCHEMAS: dict[str, dict[str, type]] = {
     "export": {"schema": ExportConfig},
     "improve": {"schema": ImproveConfig},  # recipe=improve
     "llm": {"schema": LLMConfig},
+    # the in-process runtimes of llm=smollm2_local (llm/runtime/)
+    "llm/runtime": {
+        "ctranslate2_schema": CTranslate2RuntimeConfig,
+        "transformers_schema": TransformersRuntimeConfig,
+    },
     "prompt": {
         "schema": PromptConfig,
         "saycan_schema": SayCanPromptConfig,
