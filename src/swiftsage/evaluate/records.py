@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 import logging
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -166,9 +165,9 @@ class EpisodeLog:
     def note_goal(self, task_id: str, variation: int, goal: str) -> None:
         """Keep the episode's task description beside the records (``goals.jsonl``, for the
         explorer; the records' format stays as it is)."""
-        line = json.dumps({"task_id": task_id, "variation": variation, "goal": goal})
-        with (self.path.parent / GOALS_FILE).open("a", encoding="utf-8") as handle:
-            handle.write(line + "\n")  # one short append: whole even beside other shards
+        goal_line = {"task_id": task_id, "variation": variation, "goal": goal}
+        # one short append: whole even beside other shards
+        jsonl.append_line(self.path.parent / GOALS_FILE, goal_line, sync=False)
 
 
 GOALS_FILE = "goals.jsonl"
