@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import logging
 from collections.abc import Iterable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -165,9 +166,11 @@ class EpisodeLog:
     def note_goal(self, task_id: str, variation: int, goal: str) -> None:
         """Keep the episode's task description beside the records (``goals.jsonl``, for the
         explorer; the records' format stays as it is)."""
-        goal_line = {"task_id": task_id, "variation": variation, "goal": goal}
-        # one short append: whole even beside other shards
-        jsonl.append_line(self.path.parent / GOALS_FILE, goal_line, sync=False)
+        line = json.dumps({"task_id": task_id, "variation": variation, "goal": goal})
+        self.path.parent.mkdir(parents=True, exist_ok=True)  # a replay notes before it records
+        # not a record file (it is no episode kept): one short append, whole beside other shards
+        with (self.path.parent / GOALS_FILE).open("a", encoding="utf-8") as handle:
+            handle.write(line + "\n")
 
 
 GOALS_FILE = "goals.jsonl"
