@@ -11,7 +11,7 @@ from __future__ import annotations
 from typing import Any
 
 from swiftsage.improve.expert import GoldPathExpert
-from swiftsage.llm.backend import load_litellm
+from swiftsage.llm.backend import filled_response, load_litellm
 
 litellm = load_litellm()
 _CustomLLM: Any = litellm.CustomLLM  # litellm is imported at run time, untyped here
@@ -31,13 +31,4 @@ class GoldPathExpertLLM(_CustomLLM):
         text = self.expert.answer(messages)
         prompt_tokens = litellm.token_counter(model=TOKENIZER_MODEL, messages=messages)
         completion_tokens = litellm.token_counter(model=TOKENIZER_MODEL, text=text)
-        choice = model_response.choices[0]
-        choice.message.content = text
-        choice.finish_reason = "stop"
-        model_response.model = model
-        model_response.usage = litellm.Usage(
-            prompt_tokens=prompt_tokens,
-            completion_tokens=completion_tokens,
-            total_tokens=prompt_tokens + completion_tokens,
-        )
-        return model_response
+        return filled_response(model_response, model, text, prompt_tokens, completion_tokens)

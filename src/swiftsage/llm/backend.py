@@ -48,6 +48,28 @@ def load_litellm() -> Any:
     return litellm
 
 
+def filled_response(
+    response: Any,
+    model: str,
+    text: str,
+    prompt_tokens: int,
+    completion_tokens: int,
+    finish_reason: str = "stop",
+) -> Any:
+    """A custom provider's ``response`` (a litellm ``ModelResponse``) holding ``text`` and
+    its token usage."""
+    choice = response.choices[0]
+    choice.message.content = text
+    choice.finish_reason = finish_reason
+    response.model = model
+    response.usage = load_litellm().Usage(
+        prompt_tokens=prompt_tokens,
+        completion_tokens=completion_tokens,
+        total_tokens=prompt_tokens + completion_tokens,
+    )
+    return response
+
+
 def register_provider(prefix: str, handler: Any) -> None:
     """Serve models named ``<prefix>/...`` with a litellm ``CustomLLM`` handler."""
     litellm = load_litellm()

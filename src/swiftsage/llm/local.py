@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from swiftsage.errors import ConfigError
-from swiftsage.llm.backend import load_litellm
+from swiftsage.llm.backend import filled_response, load_litellm
 from swiftsage.llm.local_runtime import ChatRuntime, LoadedChatModel
 
 litellm = load_litellm()
@@ -101,13 +101,5 @@ class GGUFChatModel(_CustomLLM):
             text, prompt_tokens, new_tokens, max_new = self._generate(
                 loaded, model, messages, optional_params
             )
-        choice = model_response.choices[0]
-        choice.message.content = text
-        choice.finish_reason = "length" if new_tokens >= max_new else "stop"
-        model_response.model = model
-        model_response.usage = litellm.Usage(
-            prompt_tokens=prompt_tokens,
-            completion_tokens=new_tokens,
-            total_tokens=prompt_tokens + new_tokens,
-        )
-        return model_response
+        finish = "length" if new_tokens >= max_new else "stop"
+        return filled_response(model_response, model, text, prompt_tokens, new_tokens, finish)
