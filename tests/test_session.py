@@ -4,7 +4,13 @@ from dataclasses import replace
 
 import pytest
 
-from swiftsage.env import ScienceWorldSession, SimulatorError, room_of, validate_simplifications
+from swiftsage.env import (
+    ScienceWorldSession,
+    SimulatorDied,
+    SimulatorError,
+    room_of,
+    validate_simplifications,
+)
 from swiftsage.errors import ConfigError
 from swiftsage.tasks import get_task
 
@@ -129,3 +135,15 @@ def test_missing_java_is_a_clear_error(monkeypatch, jvm):
 def test_bad_jvm_option_is_a_clear_error(jvm):
     with pytest.raises(SimulatorError, match="failed to start"):
         ScienceWorldSession(replace(jvm, java_opts=("-XX:NoSuchOption",)))
+
+
+@pytest.mark.integration
+def test_a_call_cut_off_before_the_jvms_exit_is_recorded_is_a_lost_jvm(jvm, monkeypatch):
+    """py4j's waiter thread can hold the process when a call fails: ``poll()`` lags."""
+    with ScienceWorldSession(jvm) as world:
+        world.load(get_task("4-2"), 0)
+        process = world._gateway.java_process
+        monkeypatch.setattr(process, "poll", lambda: None)  # the exit not yet recorded
+        process.kill()
+        with pytest.raises(SimulatorDied, match="stopped responding"):
+            world.look()

@@ -19,6 +19,7 @@ from __future__ import annotations
 import logging
 import re
 import shutil
+import subprocess
 import zlib
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -35,6 +36,8 @@ log = logging.getLogger(__name__)
 logging.getLogger("py4j").setLevel(logging.CRITICAL)  # lost JVMs are reported as SimulatorDied
 
 AMBIGUITY_PREFIX = "Ambiguous request"
+# how long a failed call waits to see whether the JVM has exited (only on the error path)
+JVM_EXIT_GRACE_S = 5.0
 _ROOM_PATTERN = re.compile(r"This (?:room|outside location) is called the (.+?)\.")
 SPLITS = ("train", "dev", "test")  # the simulator's variation splits
 # The simulator's simplification labels (``easy`` is a preset of four of them).
@@ -284,20 +287,39 @@ class ScienceWorldSession:
 
     @property
     def alive(self) -> bool:
+        """Whether the JVM runs, as far as is known now (cheap; may lag a fresh exit)."""
         proc = self._gateway.java_process if self._gateway is not None else None
         return proc is not None and proc.poll() is None
+
+    def _exited(self) -> bool:
+        """Whether the JVM has exited, waiting up to ``JVM_EXIT_GRACE_S`` to find out.
+
+        ``alive`` can still say yes just after the JVM was killed: py4j's own thread
+        waits on the process and holds it until it records the exit, and meanwhile
+        ``poll()`` answers "running". A call the dying JVM cut off lands in that gap.
+        """
+        proc = self._gateway.java_process if self._gateway is not None else None
+        if proc is None:
+            return True
+        try:
+            proc.wait(timeout=JVM_EXIT_GRACE_S)
+        except subprocess.TimeoutExpired:
+            return False
+        return True
 
     @contextmanager
     def _jvm(self) -> Iterator[Any]:
         """The JVM view; a lost JVM surfaces as :class:`SimulatorDied`."""
-        from py4j.protocol import Py4JError, Py4JNetworkError
+        from py4j.protocol import Py4JError, Py4JJavaError, Py4JNetworkError
 
         if self._gateway is None:
             raise SimulatorDied("the simulator session is closed")
         try:
             yield self._gateway.jvm
+        except Py4JJavaError:  # the JVM answered with an exception: it is alive
+            raise
         except Py4JError as err:  # a call cut off by a dead JVM can be a plain Py4JError
-            if any(isinstance(e, Py4JNetworkError) for e in _chain(err)) or not self.alive:
+            if any(isinstance(e, Py4JNetworkError) for e in _chain(err)) or self._exited():
                 raise SimulatorDied(f"the ScienceWorld JVM stopped responding: {err}") from err
             raise
 
