@@ -19,17 +19,17 @@ ROOT = Path(__file__).resolve().parents[1]
 CONF = ROOT / "conf"
 sys.path[:0] = [str(ROOT), str(ROOT / "tests")]  # the recipes; the tests' scripted LLM server
 
-from recipes.evaluate import make_agents  # noqa: E402
 from recipes.prepare import prepare_run  # noqa: E402
 from recipes.train import train_run  # noqa: E402
 from swiftsage.config import register_schemas  # noqa: E402
+from swiftsage.config.assembly import assemble_agents  # noqa: E402
 from swiftsage.config.run import RunConfig  # noqa: E402
 
 # the tiny offline stack: three short tasks, a ~1 M-parameter T5 trained on the CPU
 TINY = ("data=tiny", "model=t5_tiny", "trainer=cpu", "logger=none", "trainer.max_steps=100",
         "progress=false")  # fmt: skip
 
-__all__ = ["TINY", "compose_config", "compose_run", "make_agents", "prepare_run", "tiny_stack"]
+__all__ = ["TINY", "assemble_agents", "compose_config", "compose_run", "prepare_run", "tiny_stack"]
 
 register_schemas()
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import torch
 
-from common import make_agents, tiny_stack
+from common import assemble_agents, tiny_stack
 from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
 from swiftsage.evaluate.records import EpisodeLog
@@ -52,7 +52,7 @@ def runtime_split(overrides: tuple[str, ...], episodes) -> None:
     print("\nwall time of a 1-worker run (t5_tiny plays; the same episodes):")
     for name, runtime in RUNTIMES.items():
         cfg = tiny_stack(*overrides, *runtime)
-        make_agent, policy = make_agents(cfg)
+        make_agent, policy = assemble_agents(cfg)
         start = time.perf_counter()
         summary = run(cfg, make_agent, policy, episodes, workers=1, wait=True)
         wall = summary.seconds
@@ -79,7 +79,7 @@ def main() -> None:
         f"eval.step_limit={args.steps}", f"eval.variations_per_task={args.episodes_per_task}",
     )  # fmt: skip
     cfg = tiny_stack(*overrides)
-    make_agent, policy = make_agents(cfg)
+    make_agent, policy = assemble_agents(cfg)
     with open_pool(cfg.env, workers=1) as pool:
         episodes = select_episodes(pool, cfg.eval)
     print(f"{len(episodes)} swift_only episodes of up to {args.steps} steps (t5_tiny, CPU)\n")

@@ -28,7 +28,7 @@ from pathlib import Path
 
 import torch
 
-from common import TINY, compose_run, make_agents, tiny_stack
+from common import TINY, assemble_agents, compose_run, tiny_stack
 from llm_server import Reply, ScriptedLLMServer
 from swiftsage.config.run import RunConfig
 from swiftsage.env import EnvConfig, open_pool
@@ -93,7 +93,7 @@ def concurrency(base: list[str], args: argparse.Namespace) -> None:
     for agent in args.agents:
         with ScriptedLLMServer() as server, tempfile.TemporaryDirectory() as tmp:
             cfg = compose_run(*base, f"agent={agent}", f"llm.api_base={server.base_url}")
-            parts = make_agents(cfg)
+            parts = assemble_agents(cfg)
             for in_flight in args.in_flight:
                 with open_pool(cfg.env, workers=1, worlds_per_jvm=in_flight) as pool:
                     episodes = select_episodes(pool, cfg.eval)

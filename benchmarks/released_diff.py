@@ -197,7 +197,7 @@ def _our_episodes(
             make = agent_factory(
                 cfg.agent,
                 {"sage": sage, "fallback_ranker": sentence},
-                ContextBuilder.create("v4", 10),
+                ContextBuilder.from_data_config(cfg.data),
             )
         return run_ours(make, cfg, episodes, "react" if react else "swiftsage", counter)
 

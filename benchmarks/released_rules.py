@@ -226,9 +226,9 @@ class Ours:
         run = compose_run("agent=swiftsage", "switch=original", "prompt=sage_original")
         self.switch = run.switch.original
         self.prompt = run.prompt
-        from swiftsage.sage.original import released_table
+        from swiftsage.sage.original import original_table
 
-        self.table = released_table(run.prompt)  # the grounding prompt's table
+        self.table = original_table(run.prompt)  # the grounding prompt's table
         swift_only = compose_run("agent=swift_only", "agent/rules=swift_only_original")
         self.swift_only_agent = swift_only.agent
 
@@ -439,7 +439,7 @@ def eu_to_focus(task: str) -> list[str]:
 
 
 def _loop_stop(recorded: list[str]) -> bool:
-    from swiftsage.baselines.released import loop_detected
+    from swiftsage.baselines.original import loop_detected
 
     return loop_detected(recorded, 5, 2)
 

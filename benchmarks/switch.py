@@ -25,7 +25,7 @@ from pathlib import Path
 
 import torch
 
-from common import make_agents, tiny_stack
+from common import assemble_agents, tiny_stack
 from llm_server import Reply, ScriptedLLMServer
 from swiftsage.env import open_pool
 from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
@@ -89,7 +89,7 @@ def main() -> None:
                 "llm=vllm", "llm.model=openai/scripted", f"llm.api_base={server.base_url}",
                 "llm.cache=false", "llm.retry.max_retries=0", *preset,
             )  # fmt: skip
-            make_agent, policy = make_agents(cfg)
+            make_agent, policy = assemble_agents(cfg)
             settings = eval_settings(cfg.eval, cfg.env, cfg.agent)
             with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env) as pool:
                 episodes = select_episodes(pool, cfg.eval)

@@ -6,12 +6,12 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from recipes.evaluate import evaluate_stage, run_identity
+from recipes.evaluate import evaluate_stage
 from recipes.prepare import prepare_run
 from recipes.stages import Outcome, StageClock
 from recipes.train import train_run
 from swiftsage.agents.config import Part
-from swiftsage.config.paths import run_folder
+from swiftsage.config.identity import eval_folder
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.report import render_report
 from swiftsage.evaluate.session import EvalRun
@@ -32,8 +32,7 @@ def pipeline(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> Eva
     each stage prints its wall time and whether it was reused."""
     run = RunConfig.of(cfg)
     stages = pipeline_stages(run)
-    folder, _ = run_folder(run.outputs, run.agent.name, run_identity(cfg))
-    if not begin(run, "pipeline", stages, eval_folder=folder, dry_run=dry_run):
+    if not begin(run, "pipeline", stages, eval_folder=eval_folder(run), dry_run=dry_run):
         return None
     clock = StageClock(output_dir)
     if Stage.prepare in stages:
@@ -45,7 +44,7 @@ def pipeline(cfg: DictConfig, output_dir: Path, *, dry_run: bool = False) -> Eva
             if not train_run(run, output_dir / "train").trained:
                 stage.outcome = Outcome.reused
     with clock.stage(f"evaluate {run.agent.name}") as stage:
-        result = evaluate_stage(cfg, output_dir)
+        result = evaluate_stage(run, output_dir)
         if result.summary.skipped:
             played = result.summary.finished + result.summary.errors
             stage.outcome = Outcome.resumed if played else Outcome.reused

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from recipes.evaluate import eval_job, run_identity
+from swiftsage.config.assembly import eval_job
 from swiftsage.config.run import RunConfig
 from swiftsage.env.gym import ScienceWorldEnv
 from swiftsage.errors import ConfigError
@@ -84,7 +84,7 @@ def play(cfg: DictConfig, output_dir: Path, terminal: Terminal | None = None) ->
     """Play one episode in the terminal and record it; ``None`` when no step was taken."""
     cfg = as_human(cfg)
     run = RunConfig.of(cfg)
-    job = eval_job(run, run_identity(cfg))
+    job = eval_job(run)
     settings = eval_settings(run.eval, run.env, run.agent)
     task = play_task(run.eval)
     ours = (MODULE, job.digest)

@@ -6,12 +6,11 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from swiftsage.agents.factory import agent_factory
+from swiftsage.config.assembly import assemble_agents
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.bundle import read_bundle
 from swiftsage.evaluate.session import eval_settings
 from swiftsage.evaluate.verify import VerifyReport, stage_replay, verify_bundle
-from swiftsage.swift.context import ContextBuilder
 
 
 def replay_config(saved: DictConfig, workdir: Path, workers: int) -> DictConfig:
@@ -37,8 +36,7 @@ def replay_bundle(path: Path, workdir: Path, *, workers: int = 1) -> VerifyRepor
     run = RunConfig.of(replay_config(bundle.config, Path(workdir), workers))
     stage_replay(bundle, Path(run.llm.cache_dir) if run.agent.uses_llm else None,
                  run.trajectories)  # fmt: skip
-    contexts = ContextBuilder.from_data_config(run.data) if run.agent.uses_swift else None
-    make_agent = agent_factory(run.agent, run.parts().build(run.agent.parts), contexts)
+    make_agent, _ = assemble_agents(run, load_swift=False)
     settings = eval_settings(run.eval, run.env, run.agent)
     return verify_bundle(bundle, workdir, make_agent, env=run.env, settings=settings)
 

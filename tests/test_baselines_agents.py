@@ -10,11 +10,12 @@ import pytest
 
 from episodes import start_for
 from llm_server import Reply
-from recipes.evaluate import evaluate, make_agents
+from recipes.evaluate import evaluate
 from swiftsage.agents.react import ReActAgent
 from swiftsage.agents.sage_only import SageOnlyAgent
 from swiftsage.agents.saycan import SayCanAgent
 from swiftsage.baselines.rerank import SentenceReranker
+from swiftsage.config.assembly import assemble_agents
 from swiftsage.config.run import RunConfig
 from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.evaluate.records import EpisodeLog
@@ -242,7 +243,7 @@ def test_the_factory_builds_saycan_with_its_model_and_demos(compose_run, llm_ser
         f"llm.api_base={llm_server.base_url}", f"paths.artifacts={tmp_path}",
     )  # fmt: skip
     shutil.copytree(TRAJECTORIES, run.trajectories)
-    make_agent, policy = make_agents(run)
+    make_agent, policy = assemble_agents(run)
     agent = make_agent()
     assert policy is None and isinstance(agent, SayCanAgent)
     assert agent.reranker is make_agent().reranker  # one model per run

@@ -12,6 +12,7 @@ from swiftsage.baselines.demos import TrajectoryDemos, demos_from_config
 from swiftsage.baselines.parsing import parse_candidates, parse_step
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.turns import Turn, recent
+from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.env.grounding import nearest_valid
 from swiftsage.errors import ConfigError
@@ -75,7 +76,7 @@ def test_every_baseline_prompt_builds_its_agent(compose_run, option):
         "react": lambda prompt: ReActAgent(None, prompt),
         "reflexion": lambda prompt: ReflexionAgent(None, prompt),
     }
-    prompt = compose_run(f"prompt={option}").prompt
+    prompt = compose_run(f"agent={BASELINE_PROMPTS[option]}", f"prompt={option}").prompt
     assert prompt.name == option and prompt.version >= 1
     agent = build[BASELINE_PROMPTS[option]](prompt)  # its templates compile
     assert agent.text.name == f"{option}@v{prompt.version}"
@@ -116,12 +117,19 @@ def test_prompt_typos_fail_at_composition(compose_cfg, override):
         compose_cfg("agent=react", override)
 
 
-def test_an_agent_refuses_another_agents_prompt(compose_run):
-    from swiftsage.agents.react import ReActAgent
-
-    prompt = compose_run("agent=react", "prompt=saycan_paper").prompt
-    with pytest.raises(ConfigError, match="prompt=react_paper"):
-        ReActAgent(llm=None, prompt=prompt)
+@pytest.mark.parametrize(
+    ("overrides", "message"),
+    [
+        (("agent=react", "prompt=saycan_paper"), "needs a prompt of its kind .prompt=react_paper"),
+        (("agent=saycan", "prompt=sage_paper"), "demonstrations need a baseline's prompt"),
+        (("agent=swiftsage", "prompt=react_paper"), "builds Sage, which needs one of Sage's"),
+    ],
+)
+def test_an_agent_refuses_another_agents_prompt_when_the_config_is_read(
+    compose_cfg, overrides, message
+):
+    with pytest.raises(ConfigError, match=message):
+        RunConfig.of(compose_cfg(*overrides))
 
 
 def test_a_broken_template_names_its_key():

@@ -15,7 +15,7 @@ from hydra import compose, initialize_config_dir
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig
 
-from recipes.evaluate import run_identity
+from swiftsage.config.identity import run_identity
 from swiftsage.config.paths import run_folder, swift_key
 from swiftsage.config.run import RunConfig
 from swiftsage.hashing import config_hash
@@ -45,7 +45,7 @@ def sweep_jobs(cfg: DictConfig) -> list[list[str]]:
 
 def keys_of(cfg: DictConfig) -> dict[str, Any]:
     """The run identity, its folder, and the artifact keys the run reads."""
-    identity = run_identity(cfg)
+    identity = run_identity(RunConfig.of(cfg))
     run = RunConfig.of(cfg)
     folder, digest = run_folder(run.outputs, run.agent.name, identity)
     assert digest == config_hash(identity)

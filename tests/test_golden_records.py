@@ -15,7 +15,8 @@ import pytest
 from omegaconf import DictConfig, OmegaConf
 
 from llm_server import Reply
-from recipes.evaluate import evaluate, run_identity
+from recipes.evaluate import evaluate
+from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.provenance import current_versions, provenance_line
 from swiftsage.hashing import config_hash
@@ -124,9 +125,9 @@ def stable_digest(cfg: DictConfig, digest: str) -> str:
     identity with that server's port and cache folder fixed."""
     if not cfg.agent.uses_llm:
         return digest
-    assert digest == config_hash(run_identity(cfg))
+    assert digest == config_hash(run_identity(RunConfig.of(cfg)))
     fixed = OmegaConf.merge(cfg, {"llm": {"api_base": SERVER, "cache_dir": CACHE}})
-    return config_hash(run_identity(fixed))
+    return config_hash(run_identity(RunConfig.of(fixed)))
 
 
 def check_golden(name: str, text: str) -> None:

@@ -19,7 +19,7 @@ SRC = Path(__file__).resolve().parents[1] / "src" / "swiftsage"
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors",),  # the project's exception types
     # small utilities of one job each
-    ("answer_lines", "hashing", "jsonl", "mappings", "phrases", "tasks", "templates"),
+    ("answer_lines", "classes", "hashing", "jsonl", "mappings", "phrases", "tasks", "templates"),
     ("env",),  # the simulator, the episode view and step protocol, action grounding
     ("data",),  # selection, gold collection, Swift formats, demonstrations
     ("llm", "rules"),  # the LLM client, with secret redaction; the released code's rules

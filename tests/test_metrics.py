@@ -9,7 +9,8 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
-from recipes.evaluate import run_identity
+from swiftsage.config.identity import run_identity
+from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.metrics import Bootstrap, BootstrapSettings, episode_metrics
@@ -104,11 +105,13 @@ def test_scoring_options_compose_and_unknown_ones_list_the_valid(compose_cfg):
 
 
 def test_presentation_settings_leave_the_run_folder_unchanged(compose_cfg):
-    base = run_identity(compose_cfg("agent=oracle"))
-    shown = run_identity(compose_cfg("agent=oracle", "eval.scoring.overall=positive",
-                                     "eval.metrics.seed=3", "eval.notes=x"))  # fmt: skip
+    base = run_identity(RunConfig.of(compose_cfg("agent=oracle")))
+    shown = run_identity(RunConfig.of(compose_cfg("agent=oracle", "eval.scoring.overall=positive",
+                                     "eval.metrics.seed=3", "eval.notes=x")))  # fmt: skip
     assert shown == base and "episodes" not in base["eval"] and "step_limits" not in base["eval"]
-    assert run_identity(compose_cfg("agent=oracle", "eval=eto_test"))["eval"]["step_limits"]
+    assert run_identity(RunConfig.of(compose_cfg("agent=oracle", "eval=eto_test")))["eval"][
+        "step_limits"
+    ]
 
 
 def _eto_pairs(split):

@@ -22,6 +22,8 @@ pytestmark = pytest.mark.integration
 
 ROOT = Path(__file__).resolve().parents[1]
 
+PAPER_FILTER = StepFilter(("look around",), ("close door",))  # data=paper's downsample
+
 
 @pytest.fixture(scope="module")
 def tiny(compose_cfg, tmp_path_factory):
@@ -89,7 +91,7 @@ def test_incomplete_replays_are_counted_and_left_out(tiny):
         if broken.split == "train"
         else {broken.task_id: {broken.split: [broken.variation]}}
     )
-    _, stats = build_dataset([broken], selection, V4Formatter(), StepFilter(), 2)
+    _, stats = build_dataset([broken], selection, V4Formatter(), PAPER_FILTER, 2)
     assert stats[0].incomplete == 1 and stats[0].train_examples == stats[0].dev_examples == 0
 
 

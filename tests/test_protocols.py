@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from recipes.evaluate import run_identity
+from swiftsage.config.identity import run_identity
+from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.session import protocol_card, published_note, select_episodes
 from swiftsage.tasks import TASK_IDS, TASKS
@@ -38,8 +39,10 @@ def test_published_rows_print_beside_ours_and_leave_the_run_folder_alone(compose
         assert row in line
     assert "GPT-4-Turbo 14.38" in published_note(protocols["agentgym"])[0]
     assert published_note(protocols["agentboard"]) == []
-    tales = run_identity(compose_cfg("agent=oracle", "eval=tales"))
-    moved = run_identity(compose_cfg("agent=oracle", "eval=tales", "eval.published=[]"))
+    tales = run_identity(RunConfig.of(compose_cfg("agent=oracle", "eval=tales")))
+    moved = run_identity(
+        RunConfig.of(compose_cfg("agent=oracle", "eval=tales", "eval.published=[]"))
+    )
     assert tales == moved and "published" not in tales["eval"]
 
 

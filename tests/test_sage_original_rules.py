@@ -12,7 +12,7 @@ from swiftsage.rules.look import clean_look, clean_look_lines
 from swiftsage.sage import ActionTable
 from swiftsage.sage.answers import parse_released, recover_action
 from swiftsage.sage.demos import DemoLine, collapse_pairs
-from swiftsage.sage.original import released_table
+from swiftsage.sage.original import original_table
 
 LOOK = (
     "This room is called the kitchen. In it, you see: \n"
@@ -40,7 +40,7 @@ def rules(prompt):
 
 @pytest.fixture(scope="module")
 def table(prompt):
-    return released_table(prompt)
+    return original_table(prompt)
 
 
 def entries(*steps: tuple[str, str], location: str = "kitchen") -> list[HistoryEntry]:

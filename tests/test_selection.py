@@ -12,6 +12,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.tasks import TASKS, get_task
 
 PAPER_SPLITS = {"train": None, "dev": 10}
+PAPER_FILTER = StepFilter(("look around",), ("close door",))  # data=paper's downsample
 
 
 def test_default_caps_reproduce_table_2_exactly(session):
@@ -68,7 +69,7 @@ def _trajectory(actions: list[str]) -> Trajectory:
 
 
 def test_step_filter_drops_look_around_and_close_door():
-    keep = StepFilter()
+    keep = PAPER_FILTER
     actions = [
         "open door to kitchen",
         "look around",
@@ -84,7 +85,7 @@ def test_step_filter_drops_look_around_and_close_door():
 
 
 def test_trajectories_left_too_short_give_no_examples():
-    formatter, keep = V4Formatter(), StepFilter()
+    formatter, keep = V4Formatter(), PAPER_FILTER
     assert (
         trajectory_examples(_trajectory(["look around", "focus on cup"]), formatter, keep, 2) == []
     )

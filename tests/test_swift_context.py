@@ -73,8 +73,8 @@ def test_a_live_episode_gives_the_dataset_inputs(tiny, session):
     assert compared >= 5
 
 
-def test_a_context_needs_one_kept_step():
-    builder = ContextBuilder.create("v4", 10)
+def test_a_context_needs_one_kept_step(compose_run):
+    builder = ContextBuilder.from_data_config(compose_run().data)
     look_around = StepRecord("look around", "You see a room.", 0, 0, False, 1, "kitchen", "", "")
     with pytest.raises(ValueError, match="at least one executed step"):
         builder("Boil water.", [look_around], "This room is called the kitchen.", "")

@@ -9,7 +9,7 @@ import torch
 from datasets import load_from_disk
 from hydra.errors import ConfigCompositionException
 
-from recipes.evaluate import run_identity
+from swiftsage.config.identity import run_identity
 from swiftsage.config.paths import swift_key
 from swiftsage.config.run import RunConfig
 from swiftsage.swift.backbone import ModelLoadError, load_pretrained
@@ -146,18 +146,18 @@ EVALUATE = ("recipe=evaluate", "agent=swift_only", "data=tiny", "model=t5_tiny")
 
 def test_a_torch_run_keeps_its_identity_and_a_ctranslate2_run_gets_its_own(compose_cfg):
     torch_cfg = compose_cfg(*EVALUATE)
-    identity = run_identity(torch_cfg)
+    identity = run_identity(RunConfig.of(torch_cfg))
     assert not {"runtime", "ct2"} & set(identity["swift"]["model"])
-    int8 = run_identity(compose_cfg(*EVALUATE, "model.runtime=ctranslate2",
-                                    "model.ct2.compute_type=int8"))  # fmt: skip
+    int8 = run_identity(RunConfig.of(compose_cfg(*EVALUATE, "model.runtime=ctranslate2",
+                                    "model.ct2.compute_type=int8")))  # fmt: skip
     assert int8["swift"]["model"]["runtime"] == {"engine": "ctranslate2", "compute_type": "int8"}
     assert {**int8["swift"]["model"], "runtime": None} == {**identity["swift"]["model"],
                                                           "runtime": None}  # fmt: skip
     threads = compose_cfg(*EVALUATE, "model.runtime=ctranslate2", "model.ct2.compute_type=int8",
                           "model.ct2.intra_threads=2")  # fmt: skip
-    assert run_identity(threads) == int8
+    assert run_identity(RunConfig.of(threads)) == int8
     float32 = compose_cfg(*EVALUATE, "model.runtime=ctranslate2", "model.ct2.compute_type=float32")
-    assert run_identity(float32) != int8
+    assert run_identity(RunConfig.of(float32)) != int8
     # the trained weights are the same: the runtime is no part of the artifact's key
     keys = {
         str(swift_key(r.model, r.trainer, r.dataset))

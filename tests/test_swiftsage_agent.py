@@ -45,7 +45,7 @@ def agent(compose_run, llm_server):
         cache=None,
     )
     sage = Sage.from_config(llm, cfg.prompt, trajectories=None)
-    contexts = ContextBuilder.create("v4", 10)
+    contexts = ContextBuilder.from_data_config(cfg.data)
     return SwiftSageAgent(contexts, sage, cfg.switch)
 
 
@@ -155,7 +155,8 @@ def test_nothing_parsable_twice_falls_back_to_swift(session, agent, llm_server):
 
 def test_the_switch_rules_come_from_config(compose_run):
     cfg = compose_run("switch.stuck_window=3", "switch.max_buffer_failures=1")
-    agent = SwiftSageAgent(ContextBuilder.create("v4", 10), SimpleNamespace(), cfg.switch)
+    contexts = ContextBuilder.from_data_config(cfg.data)
+    agent = SwiftSageAgent(contexts, SimpleNamespace(), cfg.switch)  # type: ignore[arg-type]
     assert agent.switch.stuck_window == 3 and agent.switch.max_buffer_failures == 1
     assert agent.signals_exception("You can't do that.")
     assert not agent.signals_exception("The door is now open.")

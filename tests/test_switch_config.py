@@ -6,8 +6,9 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
-from recipes.evaluate import run_identity
 from swiftsage.agents.config import OriginalSwitchConfig
+from swiftsage.config.identity import run_identity
+from swiftsage.config.run import RunConfig
 from swiftsage.rules.valid import FilterRules
 from swiftsage.tasks import TASK_IDS
 
@@ -119,10 +120,12 @@ def test_validity_comes_from_the_preset_and_one_override_flips_it(compose_cfg, o
 
 
 def test_validity_accepted_leaves_a_run_identity_as_it_was(compose_cfg):
-    listed = run_identity(compose_cfg("agent=swiftsage", "switch=original"))["agent"]
+    listed = run_identity(RunConfig.of(compose_cfg("agent=swiftsage", "switch=original")))["agent"]
     assert listed["validity"] == "listed" and listed["build"]["validity"] == "listed"
     accepted = compose_cfg("agent=swiftsage", "switch=original", "agent.validity=accepted")
-    assert "validity" not in str(run_identity(accepted)["agent"])  # the switch's proposal too
+    assert "validity" not in str(
+        run_identity(RunConfig.of(accepted))["agent"]
+    )  # the switch's proposal too
     react = compose_cfg("agent=react", "agent/rules=react_original", "agent.validity=accepted")
-    assert "validity" not in str(run_identity(react)["agent"])
-    assert "validity" not in str(run_identity(compose_cfg("agent=react"))["agent"])
+    assert "validity" not in str(run_identity(RunConfig.of(react))["agent"])
+    assert "validity" not in str(run_identity(RunConfig.of(compose_cfg("agent=react")))["agent"])

@@ -12,7 +12,8 @@ from hydra import compose, initialize_config_dir
 from doc_lines import compose_line
 from examples import estimate_cost
 from llm_server import Reply
-from recipes.evaluate import evaluate, run_identity
+from recipes.evaluate import evaluate
+from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.records import EpisodeLog
 from swiftsage.evaluate.session import protocol_card
@@ -132,7 +133,7 @@ def test_the_sharded_slurm_sweep_writes_one_run_folder(compose_cfg):
     configs = [compose_line(job, compose_cfg) for job in jobs]
     assert sorted(c.eval.shard for c in configs) == [f"{i}/8" for i in range(8)]
     assert all(c.env.worlds_per_jvm == 8 and c.agent.name == "react" for c in configs)
-    identities = [run_identity(c) for c in configs]
+    identities = [run_identity(RunConfig.of(c)) for c in configs]
     assert all(identity == identities[0] for identity in identities)  # one run folder
 
 
@@ -140,7 +141,7 @@ def test_the_ablation_sweep_is_one_job_per_window(compose_cfg):
     (words,) = _page_commands("slurm-sweep.md", "data.k=")
     configs = [compose_line(job, compose_cfg) for job in _jobs(words)]
     assert [c.data.k for c in configs] == [1, 5, 10]
-    assert len({str(run_identity(c)) for c in configs}) == 3  # three runs
+    assert len({str(run_identity(RunConfig.of(c))) for c in configs}) == 3  # three runs
 
 
 # -- reproduce a paper row ---------------------------------------------------------------

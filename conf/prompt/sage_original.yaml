@@ -11,6 +11,7 @@ defaults:
 name: sage_original
 version: 1
 style: original
+sage_class: swiftsage.sage.original.OriginalSage
 system: null              # C1.3: one user message, no system message
 
 demos:

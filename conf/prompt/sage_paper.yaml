@@ -9,6 +9,7 @@ defaults:
 
 name: sage_paper
 version: 1
+sage_class: swiftsage.sage.sage.Sage   # the Sage that builds these prompts
 
 memory:
   plan_history: null        # the whole history, condensed (the paper)

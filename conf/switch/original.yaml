@@ -10,6 +10,7 @@ defaults:
 
 name: original
 policy: original
+agent_class: swiftsage.agents.original.OriginalSwiftSage
 # every "∈ V" of the released loop (repair and accept, arbitration, the buffer, blind trials,
 # the re-selection) is exact membership in the filtered valid list V; accepted: the
 # simulator's parser, for actions whose listed spelling the filter keeps

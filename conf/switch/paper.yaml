@@ -5,6 +5,7 @@ defaults:
 
 name: paper
 policy: paper              # the paper's rules below (original: the released code's, switch=original)
+agent_class: swiftsage.agents.swiftsage.SwiftSageAgent   # the loop that follows these rules
 validity: accepted         # an action is valid when the simulator's parser accepts it
 stuck_window: 5            # the last 5 rewards sum to 0: stuck
 max_buffer_failures: 2     # 2 consecutive invalid/exception actions end a Sage buffer

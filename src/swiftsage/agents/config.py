@@ -18,13 +18,14 @@ from omegaconf import MISSING
 
 from swiftsage.baselines.config import (
     LoopStopConfig,
+    OriginalGroundingConfig,
     ReActRulesConfig,
     ReflexionRulesConfig,
-    ReleasedGroundingConfig,
     SayCanRulesConfig,
     SwiftOnlyRulesConfig,
 )
 from swiftsage.env.grounding import Validity
+from swiftsage.errors import ConfigError
 from swiftsage.rules.valid import FilterRules
 
 
@@ -33,6 +34,13 @@ class SwitchPolicy(StrEnum):
 
     paper = "paper"  # paper §3.4 and appendix B.3 (the fields of SwitchConfig)
     original = "original"  # the released code (the fields of OriginalSwitchConfig)
+
+
+# the agent class each shipped policy's option names (``switch.agent_class``)
+SHIPPED_AGENT_CLASSES = {
+    SwitchPolicy.paper: "swiftsage.agents.swiftsage.SwiftSageAgent",
+    SwitchPolicy.original: "swiftsage.agents.original.OriginalSwiftSage",
+}
 
 
 @dataclass
@@ -82,6 +90,7 @@ class SwitchConfig:
 
     name: str = MISSING
     policy: SwitchPolicy = MISSING
+    agent_class: str = MISSING  # the SwiftSage loop that follows these rules (a class path)
     validity: Validity = MISSING  # the test behind every "is this action valid" of the agent
     original: OriginalSwitchConfig | None = None  # the rules when policy is original
     stuck_window: int = MISSING
@@ -145,7 +154,7 @@ class PartialConfig:
 class RulesBuildConfig(PartialConfig):
     """The arguments every baseline takes from its ``agent.rules`` preset."""
 
-    grounding: ReleasedGroundingConfig | None = MISSING
+    grounding: OriginalGroundingConfig | None = MISSING
     loop_stop: LoopStopConfig | None = MISSING
     placeholder: str = MISSING
     fallback_action: str = MISSING
@@ -182,10 +191,20 @@ class SageOnlyBuildConfig(PartialConfig):
 class StopConfig:
     """The released SwiftSage loop's caps (``switch=original``; docs/released-code.md#b14, A2.4)."""
 
-    min_entries: int | None = MISSING
-    zero_reward_window: int = MISSING
-    max_steps: int | None = MISSING
-    max_idle_iterations: int = MISSING
+    min_entries: int | None = MISSING  # stop when this many rewards (placeholder included) …
+    zero_reward_window: int = MISSING  # … end with this many zero rewards; null: off
+    max_steps: int | None = MISSING  # recorded steps
+    max_idle_iterations: int = MISSING  # ours: iterations in a row that reach no simulator
+
+    def __post_init__(self) -> None:
+        for name in ("min_entries", "max_steps"):
+            value = getattr(self, name)
+            if isinstance(value, int) and value < 1:
+                raise ConfigError(f"agent.stop.{name} must be >= 1 or null, got {value}")
+        for name in ("zero_reward_window", "max_idle_iterations"):
+            value = getattr(self, name)
+            if isinstance(value, int) and value < 1:
+                raise ConfigError(f"agent.stop.{name} must be >= 1, got {value}")
 
 
 @dataclass

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 from hydra.utils import instantiate
 
 from swiftsage.agents.base import Agent
-from swiftsage.agents.config import AgentConfig, Part, SwitchConfig, SwitchPolicy
+from swiftsage.agents.config import AgentConfig, Part, SwitchConfig
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
 from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, LLMConfig
@@ -57,11 +57,7 @@ class RunParts:
         from swiftsage.sage.sage import Sage
 
         prompt = self.prompt_config
-        if not isinstance(prompt, PromptConfig):
-            raise ConfigError(
-                f"agent={self.agent.name} builds Sage, which needs one of Sage's prompt "
-                f"options (prompt=sage_paper), got prompt={prompt.name}"
-            )
+        assert isinstance(prompt, PromptConfig)  # config.checks: Sage gets one of Sage's prompts
         return Sage.from_config(self.llm, prompt, self.trajectories)
 
     @cached_property
@@ -77,11 +73,7 @@ class RunParts:
         from swiftsage.baselines.demos import demos_from_config
 
         prompt = self.prompt_config
-        if isinstance(prompt, PromptConfig):
-            raise ConfigError(
-                f"agent={self.agent.name}: its demonstrations need a baseline's prompt "
-                f"option, got Sage's prompt={prompt.name}"
-            )
+        assert not isinstance(prompt, PromptConfig)  # config.checks: a baseline's prompt
         return demos_from_config(self.trajectories, prompt)
 
     @cached_property
@@ -95,9 +87,9 @@ class RunParts:
     @cached_property
     def fallback_ranker(self) -> SentenceReranker | None:
         """The released SwiftSage's last resort (C8): a sentence-transformers model; ``None``
-        unless ``switch.policy=original``."""
+        without the released rules (``switch.original``)."""
         rules = self.switch.original
-        if self.switch.policy is not SwitchPolicy.original or rules is None:
+        if rules is None:
             return None
         from swiftsage.baselines.rerank import SentenceReranker
 

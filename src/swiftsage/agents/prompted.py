@@ -6,7 +6,7 @@ demonstrations of its task type, the recent history, the current look, inventory
 
 The released code's rules are options: ``prompt.call`` (the call's samples, temperatures,
 stop), ``prompt.length`` (its length control), an empty ``prompt.system`` (one user
-message), and the agent's ``grounding`` and ``loop_stop`` (:mod:`swiftsage.baselines.released`).
+message), and the agent's ``grounding`` and ``loop_stop`` (:mod:`swiftsage.baselines.original`).
 """
 
 from __future__ import annotations
@@ -15,16 +15,24 @@ from collections.abc import Callable
 from typing import Any
 
 from swiftsage.agents.base import EpisodeInfo, NoSwift
-from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
+from swiftsage.baselines.config import (
+    BASELINE_DEFAULTS,
+    CallConfig,
+    LoopStopConfig,
+    OriginalGroundingConfig,
+    ReActPromptConfig,
+    SayCanPromptConfig,
+)
 from swiftsage.baselines.demos import TrajectoryDemos
-from swiftsage.baselines.released import Embed, Grounded, RecordedActions, flatten
-from swiftsage.baselines.templates import require_prompt
+from swiftsage.baselines.original import Embed, Grounded, RecordedActions, flatten
 from swiftsage.baselines.transcript import PromptWindow, cut_demos
 from swiftsage.baselines.turns import TurnLog, recent
 from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.llm import LLM
 from swiftsage.templates import Message, TemplateSet, prompt_name
+
+BaselinePrompt = SayCanPromptConfig | ReActPromptConfig  # a prompting baseline's prompt/
 
 
 def tidy(text: str) -> str:
@@ -33,28 +41,28 @@ def tidy(text: str) -> str:
 
 
 class PromptedAgent(NoSwift):
-    """Base of the LLM baselines; subclasses define ``act`` (and ``schema``/``option``)."""
+    """Base of the LLM baselines; subclasses define ``act``, ``prompt_schema`` and
+    ``prompt_option``."""
 
     needs_valid_actions = True
     needs_gold_path = False
     name = ""  # the agent/ option, for errors and Decision.module
-    schema: type = object  # the prompt/ schema it needs
-    option = ""  # the prompt/ option written for it
+    prompt_schema: type  # the prompt/ schema it needs (checked with the config)
+    prompt_option = ""  # the prompt/ option written for it
     templates: tuple[str, ...] = ("system", "act")
 
     def __init__(
         self,
         llm: LLM,
-        prompt: Any,
+        prompt: BaselinePrompt,
         demos: TrajectoryDemos | None = None,
-        fallback_action: str = "look around",
+        fallback_action: str = BASELINE_DEFAULTS.fallback_action,
         *,
-        grounding: ReleasedGroundingConfig | None = None,
+        grounding: OriginalGroundingConfig | None = None,
         loop_stop: LoopStopConfig | None = None,
-        placeholder: str = "look around",
-        validity: Validity = Validity.accepted,
+        placeholder: str = BASELINE_DEFAULTS.placeholder,
+        validity: Validity = BASELINE_DEFAULTS.validity,
     ) -> None:
-        require_prompt(prompt, self.schema, self.name, self.option)
         self.llm = llm
         self.prompt = prompt
         self.demos = demos
@@ -111,7 +119,9 @@ class PromptedAgent(NoSwift):
         text = self.window.render(render, (example_turns, len(history)))
         return [*self.chat(key, **context)[:-1], {"role": "user", "content": text}]
 
-    def ask(self, messages: list[Message], call: Any) -> tuple[list[str], list[dict[str, Any]]]:
+    def ask(
+        self, messages: list[Message], call: CallConfig
+    ) -> tuple[list[str], list[dict[str, Any]]]:
         """The answers of ``call``: its temperatures tried in order until the first answer
         has ``call.min_chars`` characters (else one empty answer), with every call's usage."""
         usage: list[dict[str, Any]] = []

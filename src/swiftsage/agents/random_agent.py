@@ -6,6 +6,7 @@ import random
 from collections.abc import Sequence
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
+from swiftsage.env import LOOK_AROUND
 from swiftsage.env.view import EnvView
 
 
@@ -20,4 +21,4 @@ class RandomAgent(NoSwift):
         self._rng = random.Random(episode.seed)
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
-        return Decision(self._rng.choice(sorted(view.valid_actions or ("look around",))), "random")
+        return Decision(self._rng.choice(sorted(view.valid_actions or (LOOK_AROUND,))), "random")

@@ -22,7 +22,7 @@ from typing import Any
 
 from swiftsage.agents.base import Decision
 from swiftsage.agents.prompted import PromptedAgent
-from swiftsage.baselines.config import ReActPromptConfig
+from swiftsage.baselines.config import REACT_DEFAULTS, ReActPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.parsing import Step, parse_step
 from swiftsage.env.grounding import nearest_valid
@@ -33,18 +33,19 @@ from swiftsage.templates import Message
 
 class ReActAgent(PromptedAgent):
     name = "react"
-    schema = ReActPromptConfig
-    option = "react_paper"
+    prompt_schema = ReActPromptConfig
+    prompt_option = "react_paper"
+    prompt: ReActPromptConfig
 
     def __init__(
         self,
         llm: LLM,
-        prompt: Any,
+        prompt: ReActPromptConfig,
         demos: TrajectoryDemos | None = None,
-        fallback_action: str = "look around",
-        max_thoughts: int | None = 2,
-        think_turns_count: bool = False,
-        max_turns: int | None = None,
+        fallback_action: str = REACT_DEFAULTS.fallback_action,
+        max_thoughts: int | None = REACT_DEFAULTS.max_thoughts,
+        think_turns_count: bool = REACT_DEFAULTS.think_turns_count,
+        max_turns: int | None = REACT_DEFAULTS.max_turns,
         **released: Any,
     ) -> None:
         super().__init__(llm, prompt, demos, fallback_action, **released)

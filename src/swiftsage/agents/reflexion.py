@@ -20,6 +20,7 @@ from typing import Any
 
 from swiftsage.agents.base import Retry
 from swiftsage.agents.react import ReActAgent
+from swiftsage.baselines.config import REFLEXION_DEFAULTS, ReActPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.turns import recent
 from swiftsage.env.view import EnvView
@@ -30,19 +31,19 @@ from swiftsage.templates import Message
 
 class ReflexionAgent(ReActAgent):
     name = "reflexion"
-    option = "reflexion_paper"
+    prompt_option = "reflexion_paper"
     templates = ("system", "act", "reflect")
 
     def __init__(
         self,
         llm: LLM,
-        prompt: Any,
+        prompt: ReActPromptConfig,
         demos: TrajectoryDemos | None = None,
-        fallback_action: str = "look around",
-        max_thoughts: int = 2,
-        max_trials: int = 4,
-        success_score: int = 100,
-        memory_size: int | None = None,
+        fallback_action: str = REFLEXION_DEFAULTS.fallback_action,
+        max_thoughts: int | None = REFLEXION_DEFAULTS.max_thoughts,
+        max_trials: int = REFLEXION_DEFAULTS.max_trials,
+        success_score: int = REFLEXION_DEFAULTS.success_score,
+        memory_size: int | None = REFLEXION_DEFAULTS.memory_size,
         **react: Any,
     ) -> None:
         if max_trials < 1:

@@ -6,7 +6,7 @@ skipped and counts as a failure, as does an action whose observation signals an 
 (``switch.exception_phrases``); ``switch.max_buffer_failures`` failures in a row drop the
 rest of the buffer (:meth:`SageBuffer.prune`). Entries removed unused are reported with
 the next decision, as ``buffer_dropped``. The released code's buffer (``switch=original``)
-follows other rules (:mod:`swiftsage.agents.released`).
+follows other rules (:mod:`swiftsage.agents.original`).
 """
 
 from __future__ import annotations

@@ -11,22 +11,27 @@ and the next step calls Sage again. When Sage gives nothing usable the step is
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo, NoSwift
+from swiftsage.agents.config import SwitchConfig
 from swiftsage.agents.sage_buffer import SageBuffer
+from swiftsage.env import LOOK_AROUND
 from swiftsage.env.grounding import Validity, validity_info
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 
+if TYPE_CHECKING:
+    from swiftsage.sage.sage import Sage
+
 
 class SageOnlyAgent(NoSwift):
     needs_valid_actions = True
     needs_gold_path = False
 
-    def __init__(self, sage: Any, switch: Any, fallback_action: str = "look around",
+    def __init__(self, sage: Sage, switch: SwitchConfig, fallback_action: str = LOOK_AROUND,
                  validity: Validity = Validity.accepted) -> None:  # fmt: skip
         self.sage = sage
         matcher = PhraseMatcher(switch.exception_phrases)

@@ -19,7 +19,7 @@ from typing import Any
 
 from swiftsage.agents.base import Decision
 from swiftsage.agents.prompted import PromptedAgent
-from swiftsage.baselines.config import SayCanPromptConfig
+from swiftsage.baselines.config import BASELINE_DEFAULTS, SayCanPromptConfig
 from swiftsage.baselines.demos import TrajectoryDemos
 from swiftsage.baselines.parsing import parse_candidates
 from swiftsage.baselines.rerank import SentenceReranker
@@ -41,16 +41,17 @@ def rerank_targets(candidates: Sequence[str], view: EnvView, validity: Validity)
 
 class SayCanAgent(PromptedAgent):
     name = "saycan"
-    schema = SayCanPromptConfig
-    option = "saycan_paper"
+    prompt_schema = SayCanPromptConfig
+    prompt_option = "saycan_paper"
+    prompt: SayCanPromptConfig
 
     def __init__(
         self,
         llm: LLM,
-        prompt: Any,
+        prompt: SayCanPromptConfig,
         reranker: SentenceReranker,
         demos: TrajectoryDemos | None = None,
-        fallback_action: str = "look around",
+        fallback_action: str = BASELINE_DEFAULTS.fallback_action,
         **released: Any,
     ) -> None:
         super().__init__(llm, prompt, demos, fallback_action, **released)

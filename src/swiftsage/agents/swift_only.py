@@ -2,7 +2,7 @@
 
 With ``grounding`` set (``agent/rules=swift_only_original``) it plays as the released
 Swift-only baseline (docs/released-code.md#f1): the released grounding of its candidates
-(:mod:`swiftsage.baselines.released`) and, with ``loop_stop``, the loop stop.
+(:mod:`swiftsage.baselines.original`) and, with ``loop_stop``, the loop stop.
 """
 
 from __future__ import annotations
@@ -11,8 +11,8 @@ from collections.abc import Callable, Sequence
 from typing import Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
-from swiftsage.baselines.config import LoopStopConfig, ReleasedGroundingConfig
-from swiftsage.baselines.released import RecordedActions, rewrite
+from swiftsage.baselines.config import SWIFT_ONLY_DEFAULTS, LoopStopConfig, OriginalGroundingConfig
+from swiftsage.baselines.original import RecordedActions, rewrite
 from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
@@ -64,12 +64,12 @@ class SwiftOnlyAgent:
     def __init__(
         self,
         contexts: ContextFn,
-        avoid_repeats: bool = True,
-        grounding: ReleasedGroundingConfig | None = None,
+        avoid_repeats: bool = SWIFT_ONLY_DEFAULTS.avoid_repeats,
+        grounding: OriginalGroundingConfig | None = None,
         loop_stop: LoopStopConfig | None = None,
-        placeholder: str = "look around",
-        fallback_action: str = "look around",
-        validity: Validity = Validity.accepted,
+        placeholder: str = SWIFT_ONLY_DEFAULTS.placeholder,
+        fallback_action: str = SWIFT_ONLY_DEFAULTS.fallback_action,
+        validity: Validity = SWIFT_ONLY_DEFAULTS.validity,
     ) -> None:
         self.history = SwiftHistory(contexts)
         self.avoid_repeats = avoid_repeats

@@ -12,24 +12,57 @@ actions, and control returns to Swift when it is empty.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import asdict
-from typing import Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.agents.config import StopConfig, SwitchConfig
 from swiftsage.agents.sage_buffer import SageBuffer
 from swiftsage.agents.swift_only import ContextFn, SwiftHistory, best_candidate
+from swiftsage.classes import named_class
+from swiftsage.env import LOOK_AROUND
 from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 
+if TYPE_CHECKING:
+    from swiftsage.baselines.rerank import SentenceReranker
+    from swiftsage.sage.sage import Sage
+    from swiftsage.swift.context import ContextBuilder
 
-class SwiftSageAgent:
+
+@dataclass(frozen=True)
+class SwiftSageParts:
+    """What a SwiftSage loop is built from: ``agent.build`` and the run's shared parts."""
+
+    contexts: ContextBuilder
+    sage: Sage
+    switch: SwitchConfig
+    stop: StopConfig  # agent.stop: the released loop's caps
+    fallback_ranker: SentenceReranker | None  # built for switch=original only
+    validity: Validity  # agent.validity
+
+
+class SwiftSageLoop:
+    """A SwiftSage agent that ``switch.agent_class`` can name: built from its parts."""
+
     needs_valid_actions = True
     needs_gold_path = False
 
-    def __init__(self, contexts: ContextFn, sage: Any, switch: Any,
+    @classmethod
+    def from_parts(cls, parts: SwiftSageParts) -> SwiftSageLoop:
+        raise NotImplementedError
+
+
+class SwiftSageAgent(SwiftSageLoop):
+    """The paper's SwiftSage (``switch=paper``)."""
+
+    @classmethod
+    def from_parts(cls, parts: SwiftSageParts) -> SwiftSageAgent:
+        return cls(parts.contexts, parts.sage, parts.switch, parts.validity)
+
+    def __init__(self, contexts: ContextFn, sage: Sage, switch: SwitchConfig,
                  validity: Validity = Validity.accepted) -> None:  # fmt: skip
         self.history = SwiftHistory(contexts)
         self.sage = sage
@@ -85,7 +118,7 @@ class SwiftSageAgent:
             popped = self._pop(view)
             return Decision(popped.action, "sage", calls, {**info, **valid, **popped.info})
         # Sage gave nothing usable now: Swift's valid choice, or a free look around
-        return Decision(choice or "look around", "swift", calls, self._with_dropped(info | valid))
+        return Decision(choice or LOOK_AROUND, "swift", calls, self._with_dropped(info | valid))
 
     def _reason_to_switch(self, view: EnvView, choice: str | None) -> str | None:
         last = view.step
@@ -123,20 +156,16 @@ class SwiftSageAgent:
 
 
 def build_swiftsage(
-    contexts: ContextFn,
-    sage: Any,
+    contexts: ContextBuilder,
+    sage: Sage,
     switch: SwitchConfig,
-    stop: StopConfig | None = None,
-    fallback_ranker: Any = None,
+    stop: StopConfig,
+    fallback_ranker: SentenceReranker | None = None,
     *,
     validity: Validity,
-) -> Any:
-    """The paper's SwiftSage, or with ``switch.policy=original`` the released code's
-    (:class:`~swiftsage.agents.released.ReleasedSwiftSage`, with ``agent.stop``); either
-    decides validity by ``validity`` (``agent.validity``)."""
-    if switch.policy == "original":
-        from swiftsage.agents.released import ReleasedSwiftSage
-
-        caps = asdict(stop) if stop is not None else None
-        return ReleasedSwiftSage(contexts, sage, switch, caps, fallback_ranker, validity=validity)
-    return SwiftSageAgent(contexts, sage, switch, validity)
+) -> SwiftSageLoop:
+    """The SwiftSage loop that ``switch.agent_class`` names (the paper's
+    :class:`SwiftSageAgent`, or with ``switch=original`` the released code's
+    :class:`~swiftsage.agents.original.OriginalSwiftSage`), built from its parts."""
+    loop = named_class(switch.agent_class, SwiftSageLoop, "switch.agent_class")
+    return loop.from_parts(SwiftSageParts(contexts, sage, switch, stop, fallback_ranker, validity))

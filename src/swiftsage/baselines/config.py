@@ -25,7 +25,7 @@ class Nearest(StrEnum):
 
 
 @dataclass
-class ReleasedGroundingConfig:
+class OriginalGroundingConfig:
     """The released baselines' grounding, ``findValidActionNew`` (docs/released-code.md#f0).
 
     The candidates V' are the valid actions plus ``open door to <room>``, less
@@ -66,7 +66,7 @@ class BaselineRulesConfig:
     name: str = MISSING
     step_limit: int | None = None  # overrides eval.step_limit for this agent (null: eval's)
     resolve_ambiguity: bool | None = None  # overrides env.resolve_ambiguity (null: env's)
-    grounding: ReleasedGroundingConfig | None = None  # null: the agent's paper grounding
+    grounding: OriginalGroundingConfig | None = None  # null: the agent's paper grounding
     loop_stop: LoopStopConfig | None = None  # null: no loop stop
     placeholder: str = "look around"  # the recorded actions start with it (F1), seen by both
     fallback_action: str = "look around"  # when an answer holds no action
@@ -100,6 +100,14 @@ class ReflexionRulesConfig(ReActRulesConfig):
     max_trials: int = 4
     success_score: int = 100  # a trial scoring at least this ends the episode
     memory_size: int | None = None  # the last N reflections shown (null: all)
+
+
+# the rules' defaults, written once (in the schemas above): what an agent built without
+# its preset (a test, a notebook) plays by
+BASELINE_DEFAULTS = BaselineRulesConfig()
+SWIFT_ONLY_DEFAULTS = SwiftOnlyRulesConfig()
+REACT_DEFAULTS = ReActRulesConfig()
+REFLEXION_DEFAULTS = ReflexionRulesConfig()
 
 
 @dataclass

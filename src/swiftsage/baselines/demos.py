@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
-from swiftsage.baselines.released import flatten
+from swiftsage.baselines.original import flatten
 from swiftsage.baselines.subgoals import SubgoalWriter
 from swiftsage.baselines.turns import Turn, act_turn
 from swiftsage.data.demos import TaskDemos

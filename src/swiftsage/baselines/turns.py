@@ -10,7 +10,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from swiftsage.baselines.released import flatten
+from swiftsage.baselines.original import flatten
 from swiftsage.sage.memory import condense
 
 

@@ -18,6 +18,8 @@ from omegaconf.errors import OmegaConfBaseException
 from swiftsage.agents.config import AGENT_SCHEMAS, AgentConfig, SwitchConfig
 from swiftsage.agents.factory import PromptOption, RunParts
 from swiftsage.baselines.config import ReActPromptConfig, SayCanPromptConfig
+from swiftsage.config.added import ADDED_KEYS, added_value
+from swiftsage.config.checks import check_prompt
 from swiftsage.config.overrides import unknown_keys
 from swiftsage.config.paths import dataset_dir, runs_dir, swift_dir, trajectory_store_dir
 from swiftsage.data.config import DataConfig
@@ -34,22 +36,12 @@ T = TypeVar("T")
 PROMPT_SCHEMAS: tuple[type, ...] = (PromptConfig, SayCanPromptConfig, ReActPromptConfig)
 
 
-# keys the schemas gained after runs were saved, with the value those runs played at: a
-# saved config that lacks one (at any depth) gets it when it is read
-ADDED_KEYS: dict[str, Any] = {
-    "validity": "accepted",  # agent/, agent.build, switch/
-    "runtime": "torch",  # model/
-    "ct2": {"compute_type": "default", "intra_threads": 0},  # model/ (unused by torch)
-    "published": [],  # eval/
-}
-
-
 def _fill_added(node: DictConfig) -> None:
     """Set every missing :data:`ADDED_KEYS` field of the structured ``node``, recursively."""
     for key in map(str, node):
         if OmegaConf.is_missing(node, key):
             if key in ADDED_KEYS:
-                OmegaConf.update(node, key, ADDED_KEYS[key], merge=True)
+                OmegaConf.update(node, key, added_value(key, node), merge=True)
         elif isinstance(node[key], DictConfig):
             _fill_added(node[key])
 
@@ -113,8 +105,9 @@ class RunConfig:
 
     @classmethod
     def of(cls, cfg: DictConfig) -> RunConfig:
-        """Convert every group of ``cfg`` (composed, or saved with a run)."""
-        return cls(
+        """Convert every group of ``cfg`` (composed, or saved with a run), then check the
+        groups against each other."""
+        run = cls(
             artifacts=Path(cfg.paths.artifacts),
             outputs=Path(cfg.paths.outputs),
             force=bool(cfg.force),
@@ -133,6 +126,8 @@ class RunConfig:
             explorer=typed(cfg.explorer, [ExplorerConfig], "explorer"),
             saved=redact_secrets(OmegaConf.masked_copy(cfg, [str(k) for k in cfg if k != "hydra"])),
         )
+        check_prompt(run.agent, run.prompt)
+        return run
 
     @property
     def trajectories(self) -> Path:

@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from enum import StrEnum
 from typing import Protocol
 
+from swiftsage.env import LOOK_AROUND
 from swiftsage.errors import ConfigError
 
 
@@ -63,7 +64,7 @@ def sanitise(text: str) -> str:
 
 def history(prefix: Sequence[ExecutedStep]) -> list[HistoryEntry]:
     """The action history before step ``len(prefix)``: placeholder, then ``prefix[1:]``."""
-    entries = [HistoryEntry("look around", "N/A", 0.0, 0.0)]
+    entries = [HistoryEntry(LOOK_AROUND, "N/A", 0.0, 0.0)]
     for step in prefix[1:]:
         score = step.score / 100
         entries.append(

@@ -25,8 +25,8 @@ StepT = TypeVar("StepT", bound=HasAction)
 class StepFilter:
     """Drops uninformative actions (paper: ``look around`` and ``close door …``)."""
 
-    drop_actions: tuple[str, ...] = ("look around",)
-    drop_action_prefixes: tuple[str, ...] = ("close door",)
+    drop_actions: tuple[str, ...]  # data.downsample.drop_actions
+    drop_action_prefixes: tuple[str, ...]  # data.downsample.drop_action_prefixes
 
     def keeps(self, action: str) -> bool:
         return action not in self.drop_actions and not action.startswith(self.drop_action_prefixes)

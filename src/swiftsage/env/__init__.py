@@ -4,6 +4,7 @@ from swiftsage.env.config import EnvConfig
 from swiftsage.env.pool import EnvPool, JobResult, open_pool
 from swiftsage.env.records import StepRecord
 from swiftsage.env.session import (
+    LOOK_AROUND,
     JvmOptions,
     ScienceWorldSession,
     SimulatorDied,
@@ -15,6 +16,7 @@ from swiftsage.env.session import (
 from swiftsage.env.validity import ParserTable, Trigger, simulator_text
 
 __all__ = [
+    "LOOK_AROUND",
     "EnvConfig",
     "EnvPool",
     "JobResult",

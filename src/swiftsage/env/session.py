@@ -36,6 +36,7 @@ log = logging.getLogger(__name__)
 logging.getLogger("py4j").setLevel(logging.CRITICAL)  # lost JVMs are reported as SimulatorDied
 
 AMBIGUITY_PREFIX = "Ambiguous request"
+LOOK_AROUND = "look around"  # the free action: it shows the room and costs no move
 # how long a failed call waits to see whether the JVM has exited (only on the error path)
 JVM_EXIT_GRACE_S = 5.0
 _ROOM_PATTERN = re.compile(r"This (?:room|outside location) is called the (.+?)\.")

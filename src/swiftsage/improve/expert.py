@@ -23,13 +23,14 @@ from pathlib import Path
 
 from swiftsage.data.selection import SPLITS
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
+from swiftsage.env import LOOK_AROUND
 
 PLAN_MARK = "Answer these five questions"
 GROUND_MARK = "Your analysis so far"
 _TASK = re.compile(r"^Task: (.+)$", re.MULTILINE)
 _HISTORY = re.compile(r"^\s*\d+\. (.+?) \[location: [^\]]*\] --> ", re.MULTILINE)
 _NEXT = re.compile(r"^\s*next: (.+)$", re.MULTILINE)
-SKIPPED_PREFIXES = ("look around", "open door", "close door")
+SKIPPED_PREFIXES = (LOOK_AROUND, "open door", "close door")
 
 
 def normalise(action: str) -> str:

@@ -18,6 +18,13 @@ class PromptStyle(Enum):
     original = "original"
 
 
+# the Sage class each shipped style's options name (``prompt.sage_class``)
+SHIPPED_SAGE_CLASSES = {
+    PromptStyle.paper: "swiftsage.sage.sage.Sage",
+    PromptStyle.original: "swiftsage.sage.original.OriginalSage",
+}
+
+
 @dataclass
 class ActionTypeConfig:
     """One formal action type of the grounding prompt and how it maps to ScienceWorld.
@@ -195,6 +202,7 @@ class PromptConfig:
     name: str = MISSING
     version: int = MISSING
     style: PromptStyle = PromptStyle.paper
+    sage_class: str = MISSING  # the Sage that builds these prompts (a class path)
     system: str | None = MISSING
     plan: str = MISSING
     ground: str = MISSING

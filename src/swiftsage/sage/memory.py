@@ -12,6 +12,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from swiftsage.env import LOOK_AROUND
 from swiftsage.env.records import StepRecord
 from swiftsage.phrases import PhraseMatcher
 
@@ -20,7 +21,6 @@ _ROOM = re.compile(r"^\s*This\b[^.\n]*?\bis called the (.+?)\.")
 _ALSO_SEE = "You also see:"
 _FOCUS_ACTION = "focus on "
 _FOCUS_DONE = "You focus on"
-_LOOK_AROUND = "look around"
 
 
 @dataclass(frozen=True)
@@ -132,7 +132,7 @@ def build_memory(state: SageState, cfg: Any) -> Memory:
             index, step.action, room, condense(step.observation, cfg.observation_chars)
         )
         lines.append(line)
-        if step.action.strip().lower() == _LOOK_AROUND:
+        if step.action.strip().lower() == LOOK_AROUND:
             remember(step.observation)
         if step.action.lower().startswith(_FOCUS_ACTION) and step.observation.startswith(
             _FOCUS_DONE

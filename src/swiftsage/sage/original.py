@@ -21,6 +21,7 @@ from swiftsage.rules.look import clean_look
 from swiftsage.rules.world import current_room, focus_targets
 from swiftsage.sage.actions import ActionTable
 from swiftsage.sage.answers import parse_released, recover_action
+from swiftsage.sage.config import PromptConfig, Replacement
 from swiftsage.sage.demos import StructuredDemo, StructuredDemoBank
 from swiftsage.sage.memory import SageState
 from swiftsage.sage.parser import ParseResult
@@ -29,7 +30,7 @@ from swiftsage.sage.sage import Plan, Sage
 from swiftsage.templates import Message
 
 
-def history_entries(state: SageState, placeholder: Any) -> list[HistoryEntry]:
+def history_entries(state: SageState, placeholder: Replacement) -> list[HistoryEntry]:
     """The released history lists of ``state``: the seed entry (``placeholder``: its action
     and observation, in the first room), then one entry per step with its room (the
     agent's ``locations``, else the room each step was recorded in)."""
@@ -45,7 +46,7 @@ def history_entries(state: SageState, placeholder: Any) -> list[HistoryEntry]:
     return [seed, *steps]
 
 
-def released_table(prompt: Any) -> ActionTable:
+def original_table(prompt: PromptConfig) -> ActionTable:
     """The formal action types of ``prompt`` read as the released parser reads them
     (``prompt.original``: case, spacing, the ``CHOOSE`` literals)."""
     rules = prompt.original
@@ -63,7 +64,7 @@ class OriginalSage(Sage):
     def __init__(
         self,
         llm: LLM,
-        prompt: Any,
+        prompt: PromptConfig,
         table: ActionTable,
         demos: StructuredDemoBank | None,
     ) -> None:
@@ -72,8 +73,9 @@ class OriginalSage(Sage):
         self.structured_demos = demos
 
     @classmethod
-    def from_prompt(cls, llm: LLM, prompt: Any, trajectories: Path | None) -> OriginalSage:
-        table = released_table(prompt)
+    def from_prompt(cls, llm: LLM, prompt: PromptConfig, trajectories: Path | None) -> OriginalSage:
+        """The released code's Sage for ``prompt`` (``prompt=sage_original``)."""
+        table = original_table(prompt)
         demos = None
         if prompt.demos.count > 0 and trajectories:
             demos = StructuredDemoBank(

@@ -7,11 +7,12 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from swiftsage.classes import named_class
 from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, CallRecord
 from swiftsage.rules.look import clean_look
 from swiftsage.sage.actions import ActionTable
-from swiftsage.sage.config import MemoryConfig, PromptConfig, PromptStyle
+from swiftsage.sage.config import MemoryConfig, PromptConfig
 from swiftsage.sage.demos import DemoBank
 from swiftsage.sage.memory import SageState, build_memory
 from swiftsage.sage.parser import Dropped, ParsedAction, ParseResult, parse_actions
@@ -102,13 +103,16 @@ class Sage:
         if prompt is not None and prompt.select:
             self._select = TemplateSet(prompt, ("select",), prompt_name(prompt))
 
-    @classmethod
-    def from_config(cls, llm: LLM, prompt: PromptConfig, trajectories: Path | None) -> Sage:
-        """Sage for a ``prompt/`` option; ``trajectories``: the oracle store for demos."""
-        if PromptStyle(prompt.style) is PromptStyle.original:
-            from swiftsage.sage.original import OriginalSage
+    @staticmethod
+    def from_config(llm: LLM, prompt: PromptConfig, trajectories: Path | None) -> Sage:
+        """The Sage that ``prompt.sage_class`` names, for a ``prompt/`` option;
+        ``trajectories``: the oracle store for demos."""
+        sage_class = named_class(prompt.sage_class, Sage, "prompt.sage_class")
+        return sage_class.from_prompt(llm, prompt, trajectories)
 
-            return OriginalSage.from_prompt(llm, prompt, trajectories)
+    @classmethod
+    def from_prompt(cls, llm: LLM, prompt: PromptConfig, trajectories: Path | None) -> Sage:
+        """This class's Sage for ``prompt`` (the paper's prompts)."""
         table = ActionTable(prompt.action_types)
         demos = None
         if prompt.demos.count > 0:

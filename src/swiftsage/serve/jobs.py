@@ -11,7 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from swiftsage.env import ScienceWorldSession
+from swiftsage.env import LOOK_AROUND, ScienceWorldSession
 from swiftsage.env.queries import goal_progress, object_tree, possible_actions, possible_objects
 from swiftsage.tasks import get_task
 
@@ -40,7 +40,7 @@ def load_item(session: ScienceWorldSession, job: LoadItem) -> dict[str, Any]:
     task = get_task(job.task_id)
     session.load(task, job.variation, simplifications=job.simplifications,
                  step_limit=job.step_limit)  # fmt: skip
-    record = session.step("look around", resolve_ambiguity=False)
+    record = session.step(LOOK_AROUND, resolve_ambiguity=False)
     return {
         "task_name": task.sw_name,
         "var_num": job.variation,

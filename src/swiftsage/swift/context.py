@@ -30,8 +30,8 @@ class ContextBuilder:
         cls,
         data_format: str,
         k: int,
-        drop_actions: Sequence[str] = ("look around",),
-        drop_action_prefixes: Sequence[str] = ("close door",),
+        drop_actions: Sequence[str],
+        drop_action_prefixes: Sequence[str],
     ) -> ContextBuilder:
         return cls(
             make_formatter(data_format, k),

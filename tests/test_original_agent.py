@@ -8,7 +8,7 @@ import pytest
 from episodes import start_for
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.agents.released import ReleasedSwiftSage
+from swiftsage.agents.original import OriginalSwiftSage
 from swiftsage.agents.swiftsage import SwiftSageAgent, build_swiftsage
 from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.env.episode import StepRequest, take_step
@@ -52,7 +52,7 @@ def make_agent(compose_run, llm_server):
         llm = LLM("openai/scripted", api_base=llm_server.base_url,
                   retry=RetryConfig(max_retries=0), cache=None)  # fmt: skip
         sage = Sage.from_config(llm, cfg.prompt, trajectories=None)
-        contexts = ContextBuilder.create("v4", 10)
+        contexts = ContextBuilder.from_data_config(cfg.data)
         validity = cfg.agent.validity
         return build_swiftsage(
             contexts, sage, cfg.switch, cfg.agent.stop, ranker, validity=validity
@@ -62,9 +62,9 @@ def make_agent(compose_run, llm_server):
 
 
 def test_the_switch_preset_picks_the_agent(make_agent, compose_run):
-    assert isinstance(make_agent(), ReleasedSwiftSage)
+    assert isinstance(make_agent(), OriginalSwiftSage)
     cfg = compose_run()
-    contexts = ContextBuilder.create("v4", 10)
+    contexts = ContextBuilder.from_data_config(cfg.data)
     paper = build_swiftsage(contexts, None, cfg.switch, cfg.agent.stop, validity=cfg.agent.validity)
     assert isinstance(paper, SwiftSageAgent)
     with pytest.raises(ConfigError, match="reselect_candidates"):
@@ -302,7 +302,7 @@ def test_a_wait_that_changed_nothing_is_waited_again_and_steps_are_capped(sessio
 
 
 def test_a_blind_trial_is_judged_by_the_simulators_first_answer():
-    from swiftsage.agents.released import _first_answer
+    from swiftsage.agents.original import _first_answer
     from swiftsage.env.records import StepRecord
     from swiftsage.env.view import EnvView
 

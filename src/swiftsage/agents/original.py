@@ -2,7 +2,7 @@
 
 The released loop has iterations that send nothing to the simulator (Sage calls, vetoed
 focuses, buffer entries removed unused) and buffer trials that it sends but does not record
-[Q-25]. Here the loop is a generator, :meth:`ReleasedSwiftSage._iterations`, that yields
+[Q-25]. Here the loop is a generator, :meth:`OriginalSwiftSage._iterations`, that yields
 what the evaluator must do next: rank a Swift input, or execute one action. ``observe`` and
 ``act`` drive it, so every action the simulator receives is one ``act``; a blind buffer
 trial is such a step, flagged ``buffer_event: blind``, and when its observation is a failure
@@ -16,10 +16,13 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Callable, Generator, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
+from swiftsage.agents.config import StopConfig, SwitchConfig
+from swiftsage.agents.swiftsage import SwiftSageLoop, SwiftSageParts
 from swiftsage.data.formats import visited_rooms
+from swiftsage.env import LOOK_AROUND
 from swiftsage.env.grounding import Validity, ground_go_to, is_valid, validity_info
 from swiftsage.env.records import StepRecord
 from swiftsage.env.view import EnvView
@@ -43,23 +46,10 @@ from swiftsage.rules.valid import filter_valid_actions
 from swiftsage.rules.world import current_room, focus_targets
 from swiftsage.sage.memory import SageState
 
-
-@dataclass(frozen=True)
-class StopRules:
-    """The released loop's caps (``agent.stop``; B14, A2.4)."""
-
-    min_entries: int | None = 100  # stop when this many rewards (placeholder included) …
-    zero_reward_window: int = 30  # … end with this many zero rewards; null min_entries: off
-    max_steps: int | None = 600  # recorded steps (2 × the released step limit)
-    max_idle_iterations: int = 10  # our guard: iterations in a row that reach no simulator
-
-    def __post_init__(self) -> None:
-        for name in ("min_entries", "max_steps"):
-            value = getattr(self, name)
-            if value is not None and value < 1:
-                raise ConfigError(f"agent.stop.{name} must be >= 1 or null, got {value}")
-        if self.zero_reward_window < 1 or self.max_idle_iterations < 1:
-            raise ConfigError("agent.stop.zero_reward_window and max_idle_iterations must be >= 1")
+if TYPE_CHECKING:
+    from swiftsage.baselines.rerank import SentenceReranker
+    from swiftsage.sage.sage import Sage
+    from swiftsage.swift.context import ContextBuilder
 
 
 def in_v(
@@ -131,19 +121,24 @@ class _Episode:
         return len(self.useful_focus) >= self.focuses_needed
 
 
-class ReleasedSwiftSage:
-    needs_valid_actions = True
-    needs_gold_path = False
+class OriginalSwiftSage(SwiftSageLoop):
+    """The released code's SwiftSage (``switch=original``)."""
 
-    def __init__(self, contexts: Any, sage: Any, switch: Any, stop: Any = None,
-                 fallback_ranker: Any = None, *, validity: Validity) -> None:  # fmt: skip
+    @classmethod
+    def from_parts(cls, parts: SwiftSageParts) -> OriginalSwiftSage:
+        return cls(parts.contexts, parts.sage, parts.switch, parts.stop, parts.fallback_ranker,
+                   validity=parts.validity)  # fmt: skip
+
+    def __init__(self, contexts: ContextBuilder, sage: Sage, switch: SwitchConfig,
+                 stop: StopConfig, fallback_ranker: SentenceReranker | None = None, *,
+                 validity: Validity) -> None:  # fmt: skip
         if switch.original is None:
             raise ConfigError("the released SwiftSage needs switch=original (switch.original)")
         self.contexts = contexts
         self.sage = sage
         self.rules = switch.original
         self.validity = Validity(validity)
-        self.stop = StopRules(**dict(stop or {}))
+        self.stop = stop
         self.ranker = fallback_ranker
         if self.rules.reselect_candidates > 0 and not getattr(sage.prompt, "select", None):
             raise ConfigError(
@@ -163,7 +158,7 @@ class ReleasedSwiftSage:
         self.state = _Episode(episode.task.task_id, task, targets,
                               required_focuses(counts, episode.task.task_id, task))  # fmt: skip
         self.state.entries.append(
-            HistoryEntry("look around", "N/A", 0.0, 0.0, current_room(view.look))
+            HistoryEntry(LOOK_AROUND, "N/A", 0.0, 0.0, current_room(view.look))
         )
         self.view = view
         self._loop = self._iterations()

@@ -7,8 +7,8 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from hydra.utils import instantiate
 
-from swiftsage.baselines.config import Nearest, ReleasedGroundingConfig
-from swiftsage.baselines.released import (
+from swiftsage.baselines.config import Nearest, OriginalGroundingConfig
+from swiftsage.baselines.original import (
     CandidateFilter,
     RecordedActions,
     by_sentence_similarity,
@@ -30,7 +30,7 @@ VALID = (
 
 
 def _filter(recorded=("look around",), inventory="In your inventory: A Banana", **changes):
-    cfg = ReleasedGroundingConfig(**changes)
+    cfg = OriginalGroundingConfig(**changes)
     return CandidateFilter.of(cfg, list(recorded), LOOK, inventory)
 
 
@@ -86,7 +86,7 @@ def test_a_prediction_is_accepted_when_valid_or_added_and_not_filtered():
 
 
 def test_the_first_accepted_of_the_first_five_predictions_wins_after_the_rewrite():
-    cfg = ReleasedGroundingConfig()
+    cfg = OriginalGroundingConfig()
     accepted = {"teleport to greenhouse", "pick up red apple"}
     predictions = ["fly", "teleport to green house ", "pick up red apple"]
     grounded = ground_released(predictions, [], accepted.__contains__, cfg)
@@ -128,7 +128,7 @@ def test_sentence_similarity_sums_over_the_predictions_and_q30_is_a_flag():
     sums = (_letters(sorted(candidates, key=len)) @ _letters(predictions).T).sum(axis=1)
     top5 = {sorted(candidates, key=len)[i] for i in np.argsort(-sums)[:5]}
     assert quirk.action in top5 and quirk.action != best.action  # not the best
-    cfg = ReleasedGroundingConfig(nearest=Nearest.sentence_similarity)
+    cfg = OriginalGroundingConfig(nearest=Nearest.sentence_similarity)
     with pytest.raises(ValueError, match="sentence model"):
         ground_released(predictions, candidates, lambda a: False, cfg)
 

@@ -2,7 +2,7 @@
 
 ``findValidActionNew`` (docs/released-code.md#f0, ``eval_utils.py:166-255``) turns predictions
 into one action; the loop stop (F1) ends an episode that repeats itself. Every threshold
-and matched string comes from :class:`~swiftsage.baselines.config.ReleasedGroundingConfig`
+and matched string comes from :class:`~swiftsage.baselines.config.OriginalGroundingConfig`
 and :class:`~swiftsage.baselines.config.LoopStopConfig`. "Is this prediction valid" is
 :func:`swiftsage.env.grounding.is_valid`, with the released filters on top of it.
 
@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swiftsage.baselines.config import LoopStopConfig, Nearest, ReleasedGroundingConfig
+from swiftsage.baselines.config import LoopStopConfig, Nearest, OriginalGroundingConfig
 from swiftsage.rules.world import ROOMS
 
 Embed = Callable[[Sequence[str]], np.ndarray]  # unit-length rows, one per text
@@ -40,13 +40,13 @@ def loop_detected(recorded: Sequence[str], window: int, distinct: int) -> bool:
 class CandidateFilter:
     """Which actions the released V' keeps, besides the simulator's own list (F0.1-2)."""
 
-    cfg: ReleasedGroundingConfig
+    cfg: OriginalGroundingConfig
     recent: frozenset[str]  # the last ``exclude_recent`` recorded actions
     seen: str  # look + " " + lowercased inventory, where focus objects must appear
 
     @classmethod
     def of(
-        cls, cfg: ReleasedGroundingConfig, recorded: Sequence[str], look: str, inventory: str
+        cls, cfg: OriginalGroundingConfig, recorded: Sequence[str], look: str, inventory: str
     ) -> CandidateFilter:
         recent = recorded[-cfg.exclude_recent :] if cfg.exclude_recent > 0 else ()
         return cls(cfg, frozenset(recent), look + " " + inventory.lower())
@@ -105,7 +105,7 @@ class Grounded:
     how: str  # "prediction <i>", "shared words", "sentence similarity", "prediction 1 kept"
 
 
-def rewrite(prediction: str, cfg: ReleasedGroundingConfig) -> str:
+def rewrite(prediction: str, cfg: OriginalGroundingConfig) -> str:
     """A prediction as the released code tests it: ``rewrites`` applied, then stripped."""
     for old, new in cfg.rewrites.items():
         prediction = prediction.replace(old, new)
@@ -113,7 +113,7 @@ def rewrite(prediction: str, cfg: ReleasedGroundingConfig) -> str:
 
 
 def first_accepted(
-    predictions: Sequence[str], cfg: ReleasedGroundingConfig, accept: Callable[[str], bool]
+    predictions: Sequence[str], cfg: OriginalGroundingConfig, accept: Callable[[str], bool]
 ) -> tuple[int, str] | None:
     """The rank and rewritten form of the first of the first ``top_k`` predictions accepted."""
     for rank, prediction in enumerate(predictions[: cfg.top_k]):
@@ -155,7 +155,7 @@ def ground_released(
     predictions: Sequence[str],
     candidates: Sequence[str],
     accept: Callable[[str], bool],
-    cfg: ReleasedGroundingConfig,
+    cfg: OriginalGroundingConfig,
     embed: Embed | None = None,
 ) -> Grounded:
     """F0: the first accepted prediction, else the nearest candidate by ``cfg.nearest``."""
@@ -180,7 +180,7 @@ class RecordedActions:
 
     def __init__(
         self,
-        grounding: ReleasedGroundingConfig | None,
+        grounding: OriginalGroundingConfig | None,
         loop_stop: LoopStopConfig | None,
         placeholder: str,
     ) -> None:
