@@ -41,6 +41,9 @@ pytestmark = pytest.mark.integration
 RESET_KEYS = {"task_name", "var_num", "task_description", "observation", "reward", "score",
               "deleted", "done"}  # fmt: skip
 STEP_KEYS = {"observation", "reward", "score", "done"}
+VISUAL_KEYS = {"info", "object_tree", "inventory", "moves"}  # /step_visual's, beyond STEP_KEYS
+SCIENCEWORLD_INFO_KEYS = {"moves", "score", "reward", "look", "inv", "taskDesc", "valid",
+                          "variationIdx", "taskName", "simplificationStr"}  # fmt: skip
 ACTIONS = ["look around", "open door to kitchen", "go to kitchen", "inventory"]
 ITEMS = (3236, 4240)  # 4-2 and 7-1 variation 0: small worlds
 
@@ -130,6 +133,36 @@ def test_concurrent_worlds_answer_agentgyms_fields_and_replay_identically(client
     assert "open OBJ" in hint["possible_actions"] and "agent" in hint["possible_objects"]
     assert "Completed keys" in client.get("/goals", params={"id": world}).json()["goals"]
     assert client.post("/close", json={"id": world}).json() is True
+
+
+def test_step_visual_passes_on_scienceworlds_step_info_and_detail_keeps_it(client):
+    world = client.post("/create").json()["id"]
+    client.post("/reset", json={"id": world, "data_idx": ITEMS[0]})
+    assert "moves" not in client.get("/detail", params={"id": world}).json()
+    text = "Thought:\nI look first.\n\nAction:\nlook around</s>"  # an LLM turn, as sent
+    answer = client.post("/step_visual", json={"id": world, "action": text}).json()
+    assert set(answer) == STEP_KEYS | VISUAL_KEYS and set(answer["info"]) == SCIENCEWORLD_INFO_KEYS
+    info = answer["info"]
+    task, variation = agentgym_item(ITEMS[0])
+    assert (info["taskName"], info["variationIdx"], info["simplificationStr"]) == (
+        task.sw_name,
+        variation,
+        "",
+    )
+    assert (
+        info["taskDesc"]
+        == "Task Description:\n"
+        + client.get("/task_description", params={"id": world}).json()["task_description"]
+    )
+    assert info["look"].startswith("This room is called the hallway")
+    assert info["inv"] == answer["inventory"] and "look around" in info["valid"]
+    assert (info["moves"], info["score"], info["reward"]) == (answer["moves"], 0, 0)
+    detail = client.get("/detail", params={"id": world}).json()
+    assert set(detail) == RESET_KEYS | VISUAL_KEYS and detail["info"] == info
+    step = client.post("/step", json={"id": world, "action": "inventory"}).json()
+    assert set(step) == STEP_KEYS  # a plain step updates only its own four keys, as AgentGym's
+    after = client.get("/detail", params={"id": world}).json()
+    assert after["observation"] == step["observation"] and after["info"] == info
 
 
 def test_bad_requests_get_a_4xx_with_one_line_and_the_worlds_go_on(client):

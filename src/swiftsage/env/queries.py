@@ -40,3 +40,9 @@ def object_tree(session: ScienceWorldSession) -> Any:
         if message:
             raise SimulatorError(f"the object tree is not available: {message}")
         return json.loads((Path(folder) / "objectTree.json").read_text())
+
+
+def task_text(session: ScienceWorldSession) -> str:
+    """The ``task`` command's answer (``Task Description:`` and the goal), free of moves."""
+    session._require_episode()
+    return str(session._call("freeActionTaskDesc"))

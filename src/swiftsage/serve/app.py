@@ -111,16 +111,14 @@ def make_app(host: WorldHost, *, token: str | None = None, sweep_every_s: float 
 
     @app.post("/step")
     async def step(body: StepRequestBody) -> dict[str, Any]:
-        answer = await host.step(body.id, body.action)
-        return {k: answer[k] for k in ("observation", "reward", "score", "done")}
+        return await host.step(body.id, body.action)
 
     @app.post("/step_visual")
     async def step_visual(body: StepRequestBody) -> dict[str, Any]:
         action = body.action.removesuffix("</s>")
         if "Action:" in action:
             action = action.split("Action:")[1].strip()
-        answer = await host.step(body.id, action, visual=True)
-        return {**answer, "info": {"score": answer["score"], "moves": answer["moves"]}}
+        return await host.step(body.id, action, visual=True)
 
     @app.post("/close")
     async def close(body: CloseRequestBody) -> bool:
@@ -133,7 +131,7 @@ def make_app(host: WorldHost, *, token: str | None = None, sweep_every_s: float 
 
     @app.get("/detail")
     async def detail(id: int) -> dict[str, Any]:
-        return {k: v for k, v in host.get(id).info.items() if k != "moves"}
+        return dict(host.get(id).info)
 
     for query in ("action_hint", "goals", "task_description", "object_tree", "state"):
         _add_query(app, host, query)
@@ -146,7 +144,7 @@ def _add_query(app: FastAPI, host: WorldHost, query: str) -> None:
     async def answer(id: int) -> Any:
         reply = await host.ask(id, query)
         if query == "state":  # AgentGym's adds the id's info dict
-            reply["environment_info"] = {k: v for k, v in host.get(id).info.items() if k != "moves"}
+            reply["environment_info"] = dict(host.get(id).info)
         return reply
 
     app.get(f"/{query}", name=query)(answer)

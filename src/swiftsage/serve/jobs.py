@@ -11,8 +11,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from swiftsage.env import ScienceWorldSession
-from swiftsage.env.queries import goal_progress, object_tree, possible_actions, possible_objects
+from swiftsage.env import ScienceWorldSession, StepRecord
+from swiftsage.env.queries import (
+    goal_progress,
+    object_tree,
+    possible_actions,
+    possible_objects,
+    task_text,
+)
 from swiftsage.tasks import get_task
 
 
@@ -28,7 +34,8 @@ class LoadItem:
 
 @dataclass(frozen=True)
 class Act:
-    """One agent action; ``visual`` adds the inventory and the object tree."""
+    """One agent action; ``visual`` adds ScienceWorld's step info, the object tree, the
+    inventory and the move count (AgentGym's ``/step_visual``)."""
 
     action: str
     resolve_ambiguity: bool
@@ -49,7 +56,6 @@ def load_item(session: ScienceWorldSession, job: LoadItem) -> dict[str, Any]:
         "reward": record.reward,
         "score": record.score,
         "done": record.done,
-        "moves": record.moves,
     }
 
 
@@ -58,12 +64,33 @@ def act(session: ScienceWorldSession, job: Act) -> dict[str, Any] | None:
     if session.episode is None:
         return None
     record = session.step(job.action, resolve_ambiguity=job.resolve_ambiguity)
-    step = {"observation": record.observation, "reward": record.reward,
-            "score": record.score, "done": record.done, "moves": record.moves}  # fmt: skip
+    step: dict[str, Any] = {"observation": record.observation, "reward": record.reward,
+                            "score": record.score, "done": record.done}  # fmt: skip
     if job.visual:
-        step["inventory"] = session.inventory()
+        step["info"] = _step_info(session, record)
         step["object_tree"] = object_tree(session)
+        step["inventory"] = session.inventory()
+        step["moves"] = record.moves
     return step
+
+
+def _step_info(session: ScienceWorldSession, record: StepRecord) -> dict[str, Any]:
+    """The info dict ``scienceworld.ScienceWorldEnv.step`` returns (AgentGym's
+    ``/step_visual`` passes it on as ``info``), after ``record``'s step."""
+    episode = session.episode
+    assert episode is not None  # the step just ran in it
+    return {
+        "moves": record.moves,
+        "score": record.score,
+        "reward": record.reward,
+        "look": session.look(),
+        "inv": session.inventory(),
+        "taskDesc": task_text(session),
+        "valid": session.valid_actions(),
+        "variationIdx": episode.variation,
+        "taskName": episode.task.sw_name,
+        "simplificationStr": episode.simplifications,
+    }
 
 
 def _action_hint(s: ScienceWorldSession) -> dict[str, Any]:

@@ -230,7 +230,7 @@ class WorldHost:
         answer = await self._run(world, load_item, job)
         world.loaded, world.lost = True, None
         world.info = {**answer, "deleted": False}
-        return {k: v for k, v in world.info.items() if k != "moves"}
+        return dict(world.info)
 
     async def step(self, world_id: int, action: str, *, visual: bool = False) -> dict[str, Any]:
         world = self.get(world_id)
