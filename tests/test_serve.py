@@ -1,7 +1,7 @@
 """``recipe=serve``: AgentGym's sciworld API over real HTTP, on real ScienceWorld JVMs.
 
-One server (2 JVMs, 2 worlds each) serves the module: concurrent worlds, refused
-requests, idle closing, the token, and a JVM killed under load.
+One server (2 JVMs, 2 worlds each) serves the module: concurrent worlds, the visual
+step, refused requests, idle closing, the token, and a JVM killed under load.
 """
 
 from __future__ import annotations
