@@ -24,13 +24,13 @@ import torch
 from common import assemble_agents, tiny_stack
 from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
-from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import Evaluator, RunSummary
-from swiftsage.evaluate.session import eval_settings, select_episodes
+from swiftsage.evaluate.play.evaluation import select_episodes
+from swiftsage.evaluate.play.records import EpisodeLog
+from swiftsage.evaluate.play.runner import Evaluator, RunSummary
 
 
 def run(cfg: RunConfig, make_agent, policy, episodes, workers: int, wait: bool) -> RunSummary:
-    settings = replace(eval_settings(cfg.eval, cfg.env, cfg.agent, policy), batch_swift=wait)
+    settings = replace(cfg.eval.settings_for(cfg.env, cfg.agent, policy), batch_swift=wait)
     with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env, workers=workers) as pool:
         warm = Evaluator(pool, make_agent, agent_name="warm", config_hash="w",
                          episode_log=EpisodeLog(Path(tmp) / "warm.jsonl"), settings=settings,

@@ -35,7 +35,7 @@ from swiftsage.evaluate.explorer import write_explorer
 from swiftsage.evaluate.explorer.data import episode_detail, pack, unpack
 from swiftsage.evaluate.explorer.headless import headless_page
 from swiftsage.evaluate.explorer.page import render_page
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord
 from swiftsage.tasks import TASK_IDS
 
 

@@ -201,12 +201,14 @@ CONVERSION = ("swiftsage.config.overrides", "swiftsage.mappings", "omegaconf")
 
 def _carries_config(frame: FrameType) -> bool:
     """Whether a call received the run's config: the root node, its :class:`RunConfig`, or
-    one of its groups' schema objects."""
+    one of its groups' schema objects (as an argument: a config's own methods do not count)."""
     from omegaconf import DictConfig
 
     from swiftsage.config.run import RunConfig
 
-    for value in frame.f_locals.values():
+    for name, value in frame.f_locals.items():
+        if name == "self":  # a method of the config itself: not a room it is handed to
+            continue
         module = type(value).__module__
         if isinstance(value, RunConfig) or (is_dataclass(value) and module.startswith("swiftsage.")
                                             and module.endswith(".config")):  # fmt: skip

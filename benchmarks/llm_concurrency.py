@@ -32,9 +32,9 @@ from common import TINY, assemble_agents, compose_run, tiny_stack
 from llm_server import Reply, ScriptedLLMServer
 from swiftsage.config.run import RunConfig
 from swiftsage.env import EnvConfig, open_pool
-from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import Evaluator
-from swiftsage.evaluate.session import eval_settings, select_episodes
+from swiftsage.evaluate.play.evaluation import select_episodes
+from swiftsage.evaluate.play.records import EpisodeLog
+from swiftsage.evaluate.play.runner import Evaluator
 
 TASKS = "[4-2,7-1]"  # tasks of data=tiny: ReAct has demonstrations for them
 PAPER_EPISODES = 270
@@ -74,7 +74,7 @@ def play(cfg: RunConfig, parts, pool, episodes, server: ScriptedLLMServer, laten
     server.responder = answer(latency)
     calls = server.count
     log = EpisodeLog(tmp / f"{time.monotonic_ns()}.jsonl")
-    settings = eval_settings(cfg.eval, cfg.env, cfg.agent, policy)
+    settings = cfg.eval.settings_for(cfg.env, cfg.agent, policy)
     evaluator = Evaluator(pool, make_agent, agent_name=cfg.agent.name, config_hash="bench",
                           episode_log=log, settings=settings, policy=policy,
                           progress=False)  # fmt: skip

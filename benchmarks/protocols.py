@@ -17,7 +17,7 @@ from dataclasses import dataclass
 
 from common import compose_run
 from swiftsage.env import ScienceWorldSession, open_pool
-from swiftsage.evaluate.session import eval_settings, select_episodes
+from swiftsage.evaluate.play.evaluation import select_episodes
 from swiftsage.tasks import TASK_IDS, get_task
 
 
@@ -50,7 +50,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=None)
     args = parser.parse_args()
     run = compose_run(f"eval={args.eval}", "agent=oracle")
-    settings = eval_settings(run.eval, run.env, run.agent)
+    settings = run.eval.settings_for(run.env, run.agent)
     with open_pool(run.env, workers=args.workers) as pool:
         episodes = select_episodes(pool, run.eval)
         jobs = [((t, v), GoldCheck(t, v, settings.simplifications, settings.limit_for(t),

@@ -289,11 +289,10 @@ def run_ours(
 ) -> dict[tuple[str, int], Played]:
     """Our episodes through the real evaluator, one at a time, Swift scripted."""
     from swiftsage.env import open_pool
-    from swiftsage.evaluate.records import EpisodeLog
-    from swiftsage.evaluate.runner import Evaluator
-    from swiftsage.evaluate.session import eval_settings
+    from swiftsage.evaluate.play.records import EpisodeLog
+    from swiftsage.evaluate.play.runner import Evaluator
 
-    settings = eval_settings(cfg.eval, cfg.env, cfg.agent)
+    settings = cfg.eval.settings_for(cfg.env, cfg.agent)
     played: dict[tuple[str, int], Played] = {}
     with (
         tempfile.TemporaryDirectory() as tmp,

@@ -28,9 +28,9 @@ import torch
 from common import assemble_agents, tiny_stack
 from llm_server import Reply, ScriptedLLMServer
 from swiftsage.env import open_pool
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
-from swiftsage.evaluate.runner import Evaluator
-from swiftsage.evaluate.session import eval_settings, select_episodes
+from swiftsage.evaluate.play.evaluation import select_episodes
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord
+from swiftsage.evaluate.play.runner import Evaluator
 
 PLAN = (
     "Answer 1: the objects the task names, in the rooms it names.\n"
@@ -90,7 +90,7 @@ def main() -> None:
                 "llm.cache=false", "llm.retry.max_retries=0", *preset,
             )  # fmt: skip
             make_agent, policy = assemble_agents(cfg)
-            settings = eval_settings(cfg.eval, cfg.env, cfg.agent)
+            settings = cfg.eval.settings_for(cfg.env, cfg.agent)
             with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env) as pool:
                 episodes = select_episodes(pool, cfg.eval)
                 log = EpisodeLog(Path(tmp) / "episodes.jsonl")

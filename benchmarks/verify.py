@@ -26,7 +26,7 @@ from llm_server import Reply, ScriptedLLMServer
 from recipes.bundle import bundle_run
 from recipes.evaluate import evaluate
 from recipes.verify import replay_bundle
-from swiftsage.evaluate.records import finished_by_key, run_records
+from swiftsage.evaluate.play.records import finished_by_key, run_records
 
 
 def _answer(body: dict) -> Reply:

@@ -31,7 +31,7 @@ hydra:
     template: ${swiftsage_help:}
   callbacks:
     sweep_summary:   # a multirun writes sweep.md / sweep.png (and a W&B run) at its folder
-      _target_: swiftsage.evaluate.sweep.SweepSummary
+      _target_: swiftsage.evaluate.results.sweep.SweepSummary
     stage_times:     # … and prints the wall time of every job's stages (stages.md)
       _target_: recipes.stages.StageSummary
   run:

@@ -7,7 +7,7 @@ from pathlib import Path
 from omegaconf import DictConfig
 
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.bundle import BundledRun, Manifest, saved_config, write_bundle
+from swiftsage.evaluate.reproduce.bundle import BundledRun, Manifest, saved_config, write_bundle
 
 
 def bundle_run(folder: Path, target: Path) -> Manifest:

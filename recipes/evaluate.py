@@ -10,9 +10,9 @@ from omegaconf import DictConfig
 from swiftsage.config.assembly import assemble_agents, eval_job
 from swiftsage.config.identity import eval_folder
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.session import EvalRun, evaluate_agent
-from swiftsage.evaluate.shards import Shard
-from swiftsage.evaluate.sweep import RUN_POINTER
+from swiftsage.evaluate.play.evaluation import EvalRun, evaluate_agent
+from swiftsage.evaluate.play.shards import Shard
+from swiftsage.evaluate.results.sweep import RUN_POINTER
 from swiftsage.plan import Stage, begin
 
 

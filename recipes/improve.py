@@ -26,10 +26,10 @@ from swiftsage.config.paths import swift_dir
 from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError, SwiftsageError
-from swiftsage.evaluate.records import finished_by_key, run_records
-from swiftsage.evaluate.report import render_report
-from swiftsage.evaluate.session import EvalRun, bootstrap_from, eval_settings
-from swiftsage.evaluate.sweep import RUN_POINTER
+from swiftsage.evaluate.play.evaluation import EvalRun
+from swiftsage.evaluate.play.records import finished_by_key, run_records
+from swiftsage.evaluate.results.report import render_report
+from swiftsage.evaluate.results.sweep import RUN_POINTER
 from swiftsage.hashing import config_hash
 from swiftsage.improve.config import ImproveConfig
 from swiftsage.improve.harvest import (
@@ -155,7 +155,7 @@ class Loop:
             seen.update((e["input"], e["target"]) for e in harvest.examples)
             return harvest
         typed = RunConfig.of(play_cfg)
-        settings = eval_settings(typed.eval, typed.env, typed.agent)
+        settings = typed.eval.settings_for(typed.env, typed.agent)
         records = list(finished_by_key(run_records(played.folder)).values())
         with open_pool(self.run.env) as pool:
             replays = replay_all(pool, records, settings)
@@ -198,7 +198,7 @@ class Loop:
 
     def compare(self, round_index: int, base: EvalRun, dev: EvalRun) -> None:
         """The round's ``recipe=report`` against round 0, paired by episode."""
-        report = render_report([base.folder, dev.folder], None, bootstrap_from(self.run.eval))
+        report = render_report([base.folder, dev.folder], None, self.run.eval.bootstrap())
         (self.folder(round_index) / "report.md").write_text(report)
 
 

@@ -13,8 +13,8 @@ from recipes.train import train_run
 from swiftsage.agents.config import Part
 from swiftsage.config.identity import eval_folder
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.report import render_report
-from swiftsage.evaluate.session import EvalRun
+from swiftsage.evaluate.play.evaluation import EvalRun
+from swiftsage.evaluate.results.report import render_report
 from swiftsage.plan import Stage, begin
 
 

@@ -18,18 +18,18 @@ from swiftsage.config.run import RunConfig
 from swiftsage.env.gym import ScienceWorldEnv
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.config import EvalConfig
-from swiftsage.evaluate.play import MODULE, HumanPlay, PromptTerminal, Terminal, human_record
-from swiftsage.evaluate.provenance import record_provenance
-from swiftsage.evaluate.records import (
+from swiftsage.evaluate.play.evaluation import EvalRun, conclude_run
+from swiftsage.evaluate.play.human import MODULE, HumanPlay, PromptTerminal, Terminal, human_record
+from swiftsage.evaluate.play.records import (
     CONFIG_FILE,
     RECORDS_FILE,
     EpisodeLog,
     RunRecords,
     run_records,
 )
-from swiftsage.evaluate.runner import RunSummary
-from swiftsage.evaluate.session import EvalRun, conclude_run, eval_settings
-from swiftsage.evaluate.sweep import RUN_POINTER
+from swiftsage.evaluate.play.runner import RunSummary
+from swiftsage.evaluate.reproduce.provenance import record_provenance
+from swiftsage.evaluate.results.sweep import RUN_POINTER
 from swiftsage.tasks import TaskSpec, resolve_tasks
 
 
@@ -85,7 +85,7 @@ def play(cfg: DictConfig, output_dir: Path, terminal: Terminal | None = None) ->
     cfg = as_human(cfg)
     run = RunConfig.of(cfg)
     job = eval_job(run)
-    settings = eval_settings(run.eval, run.env, run.agent)
+    settings = run.eval.settings_for(run.env, run.agent)
     task = play_task(run.eval)
     ours = (MODULE, job.digest)
     played_before = {key[1] for key in RunRecords(job.folder).finished() if key[2:] == ours}

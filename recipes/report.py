@@ -9,9 +9,8 @@ from omegaconf import DictConfig
 from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.explorer import write_index
-from swiftsage.evaluate.records import run_records
-from swiftsage.evaluate.report import find_runs, render_report
-from swiftsage.evaluate.session import bootstrap_from
+from swiftsage.evaluate.play.records import run_records
+from swiftsage.evaluate.results.report import find_runs, render_report
 
 
 def report(
@@ -27,7 +26,7 @@ def report(
     missing = [str(r) for r in runs or () if not run_records(Path(r))]
     if missing:
         raise ConfigError(f"not an evaluation run folder with records: {missing}")
-    table = render_report(source, eval_name, bootstrap_from(run.eval))
+    table = render_report(source, eval_name, run.eval.bootstrap())
     if not table:
         raise ConfigError(f"no finished episodes found under {source}")
     output_dir.mkdir(parents=True, exist_ok=True)

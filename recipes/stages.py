@@ -19,7 +19,7 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from swiftsage.evaluate.sweep import swept_values
+from swiftsage.evaluate.results.sweep import swept_values
 
 STAGES_FILE = "stages.jsonl"
 

@@ -8,9 +8,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.config.assembly import assemble_agents
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.bundle import read_bundle
-from swiftsage.evaluate.session import eval_settings
-from swiftsage.evaluate.verify import VerifyReport, stage_replay, verify_bundle
+from swiftsage.evaluate.reproduce.bundle import read_bundle
+from swiftsage.evaluate.reproduce.verify import VerifyReport, stage_replay, verify_bundle
 
 
 def replay_config(saved: DictConfig, workdir: Path, workers: int) -> DictConfig:
@@ -37,7 +36,7 @@ def replay_bundle(path: Path, workdir: Path, *, workers: int = 1) -> VerifyRepor
     stage_replay(bundle, Path(run.llm.cache_dir) if run.agent.uses_llm else None,
                  run.trajectories)  # fmt: skip
     make_agent, _ = assemble_agents(run, load_swift=False)
-    settings = eval_settings(run.eval, run.env, run.agent)
+    settings = run.eval.settings_for(run.env, run.agent)
     return verify_bundle(bundle, workdir, make_agent, env=run.env, settings=settings)
 
 

@@ -14,7 +14,7 @@ from llm_server import ScriptedLLMServer
 from shipped import compose_config
 from swiftsage.config.run import RunConfig
 from swiftsage.env import EnvConfig, JvmOptions, ScienceWorldSession, jvm_options
-from swiftsage.evaluate.runner import EvalSettings
+from swiftsage.evaluate.config import EvalSettings
 from tiers import FastTierGuard, fast_test, mark_integration
 
 os.environ.setdefault("WANDB_MODE", "offline")
@@ -86,11 +86,10 @@ def compose_run(compose_cfg) -> Callable[..., RunConfig]:
 @pytest.fixture(scope="session")
 def settings_of(compose_run) -> Callable[..., EvalSettings]:
     """How the evaluator plays episodes under a config's ``eval/``, ``env/`` and agent."""
-    from swiftsage.evaluate.session import eval_settings
 
     def _settings(*overrides: str) -> EvalSettings:
         run = compose_run(*overrides)
-        return eval_settings(run.eval, run.env, run.agent)
+        return run.eval.settings_for(run.env, run.agent)
 
     return _settings
 

@@ -18,7 +18,7 @@ from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.config.assembly import assemble_agents
 from swiftsage.config.run import RunConfig
 from swiftsage.env.episode import StepRequest, take_step
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.sage.sage import Sage

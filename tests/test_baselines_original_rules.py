@@ -19,7 +19,6 @@ from swiftsage.baselines.original import (
 )
 from swiftsage.baselines.transcript import cut_demos, fit
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.session import step_limit_of
 
 LOOK = "This room is called the kitchen. In it, you see: a red apple, a stove, a table"
 VALID = (
@@ -212,7 +211,7 @@ def test_every_rules_preset_composes_and_builds(compose_cfg, agent, preset):
 
 def limit_of(run) -> int:
     """The step limit a run's episodes get (the agent's own, else eval's)."""
-    return step_limit_of(run.eval, run.agent)
+    return run.eval.step_limit_for(run.agent)
 
 
 @pytest.mark.parametrize(

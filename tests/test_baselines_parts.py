@@ -16,8 +16,8 @@ from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.env.grounding import nearest_valid
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import EpisodeRecord, StepLog, TrialRecord
-from swiftsage.evaluate.results import summarize
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog, TrialRecord
+from swiftsage.evaluate.results.tables import summarize
 from swiftsage.jsonl import read_lines
 from swiftsage.templates import TemplateSet
 
@@ -100,7 +100,7 @@ def test_reflexion_extends_the_react_prompt(compose_cfg):
     ],
 )
 def test_experiments_show_the_papers_row(compose_cfg, experiment, agent, llm, row):
-    from swiftsage.evaluate.paper import PAPER_SCORES
+    from swiftsage.evaluate.results.paper import PAPER_SCORES
 
     cfg = compose_cfg(f"+experiment={experiment}")
     assert (cfg.agent.name, cfg.llm.name, cfg.agent.paper_row) == (agent, llm, row)

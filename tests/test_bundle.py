@@ -10,7 +10,13 @@ from llm_server import Reply
 from recipes.bundle import bundle
 from recipes.evaluate import evaluate
 from recipes.verify import replay_bundle
-from swiftsage.evaluate.bundle import EPISODES, MANIFEST, RESPONSES, BundleError, read_bundle
+from swiftsage.evaluate.reproduce.bundle import (
+    EPISODES,
+    MANIFEST,
+    RESPONSES,
+    BundleError,
+    read_bundle,
+)
 
 PLAN = "Q1: the task is to find a non-living thing.\nQ2: go to the kitchen."
 

@@ -17,9 +17,9 @@ from llm_server import Reply
 from recipes.evaluate import evaluate
 from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import RunRecords
-from swiftsage.evaluate.report import render_report
-from swiftsage.evaluate.shards import Shard, shard_lock
+from swiftsage.evaluate.play.records import RunRecords
+from swiftsage.evaluate.play.shards import Shard, shard_lock
+from swiftsage.evaluate.results.report import render_report
 
 ROOT = Path(__file__).resolve().parents[1]
 TRAJECTORIES = Path(__file__).parent / "data" / "trajectories"

@@ -13,7 +13,6 @@ from swiftsage.config.overrides import group_options, override_problems
 from swiftsage.config.run import RunConfig
 from swiftsage.config.schema import GROUP_SCHEMAS
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.session import step_limit_of
 
 
 def problems(*overrides: str) -> list[str]:
@@ -73,7 +72,7 @@ def test_a_composed_group_with_an_added_key_is_refused(compose_cfg):
 def test_the_step_limit_message_names_the_key_set(compose_run):
     run = compose_run("eval.step_limit=-5")
     with pytest.raises(ConfigError, match=r"^eval\.step_limit must be an integer ≥ 1, got -5$"):
-        step_limit_of(run.eval, run.agent)
+        run.eval.step_limit_for(run.agent)
 
 
 def test_the_help_page_lists_groups_experiments_and_common_overrides():

@@ -16,7 +16,7 @@ import pytest
 from transformers import T5Config, T5ForConditionalGeneration
 
 from swiftsage.errors import UnwritableError
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.jsonl import quarantine_path, read_lines
 from swiftsage.llm.cache import ResponseCache
 from swiftsage.swift.artifact import CorruptArtifactError, SwiftMeta, export_artifact

@@ -12,8 +12,8 @@ import pytest
 from recipes.evaluate import evaluate
 from swiftsage.env.grounding import ground_go_to
 from swiftsage.env.view import EnvView
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
-from swiftsage.evaluate.results import side_by_side, summarize
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog, final_score
+from swiftsage.evaluate.results.tables import side_by_side, summarize
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -13,7 +13,7 @@ from swiftsage.config.run import RunConfig
 from swiftsage.evaluate.explorer import TagRules, episode_tags
 from swiftsage.evaluate.explorer.data import chosen_by, end_reason
 from swiftsage.evaluate.explorer.headless import headless_page
-from swiftsage.evaluate.records import EpisodeLog, read_goals
+from swiftsage.evaluate.play.records import EpisodeLog, read_goals
 
 PLAN = "A1: a bowl. A4: go to the kitchen. A5: look at the bowl."
 

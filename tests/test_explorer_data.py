@@ -19,7 +19,7 @@ from swiftsage.evaluate.explorer.data import (
 )
 from swiftsage.evaluate.explorer.page import PLACEHOLDER
 from swiftsage.evaluate.explorer.tags import TagRules
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, TrialRecord
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog, TrialRecord
 
 CALL = {
     "model": "m",

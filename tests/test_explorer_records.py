@@ -13,8 +13,8 @@ from swiftsage.agents.sage_buffer import ground_buffered
 from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
 from swiftsage.evaluate.explorer import TagRules, episode_tags
-from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import Evaluator
+from swiftsage.evaluate.play.records import EpisodeLog
+from swiftsage.evaluate.play.runner import Evaluator
 from swiftsage.llm.errors import BudgetExceeded
 
 

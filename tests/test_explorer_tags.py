@@ -9,7 +9,7 @@ from hydra.errors import ConfigCompositionException
 
 from shipped import shipped
 from swiftsage.evaluate.explorer import TagRules, episode_tags
-from swiftsage.evaluate.records import EpisodeRecord, StepLog, TrialRecord
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog, TrialRecord
 
 REJECTED = "No known action matches that input."
 

@@ -10,7 +10,7 @@ from recipes.export import export
 from swiftsage.data.chat import ChatFormat, item_actions
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.export import write_export
-from swiftsage.evaluate.records import final_score
+from swiftsage.evaluate.play.records import final_score
 from swiftsage.tasks import get_task
 
 FORMATS = [f.value for f in ChatFormat]

@@ -18,7 +18,7 @@ from llm_server import Reply
 from recipes.evaluate import evaluate
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.provenance import current_versions, provenance_line
+from swiftsage.evaluate.reproduce.provenance import current_versions, provenance_line
 from swiftsage.hashing import config_hash
 
 pytestmark = pytest.mark.integration  # real episodes on the simulator

@@ -9,7 +9,7 @@ from gymnasium.utils.env_checker import check_env
 
 from swiftsage.env.gym import ENV_ID, EpisodeOver, ScienceWorldEnv, ScienceWorldVectorEnv
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import RunRecords, StepLog
+from swiftsage.evaluate.play.records import RunRecords, StepLog
 from swiftsage.tasks import UnknownTaskError
 
 # a text env has no frame rate; the checker asks for one whatever the render mode

@@ -12,11 +12,11 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from shipped import CONF
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog
-from swiftsage.evaluate.report import distinguishing_labels, render_report
-from swiftsage.evaluate.results import Row
-from swiftsage.evaluate.session import protocol_card
-from swiftsage.evaluate.sweep import SweepPoint, ordered_axis
+from swiftsage.evaluate.play.evaluation import protocol_card
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog
+from swiftsage.evaluate.results.report import distinguishing_labels, render_report
+from swiftsage.evaluate.results.sweep import SweepPoint, ordered_axis
+from swiftsage.evaluate.results.tables import Row
 
 ROOT = Path(__file__).resolve().parents[1]
 

@@ -16,8 +16,7 @@ from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import run_records
-from swiftsage.evaluate.session import eval_settings
+from swiftsage.evaluate.play.records import run_records
 from swiftsage.improve.config import HarvestConfig, MixConfig
 from swiftsage.improve.expert import GoldPathExpert, expert_path
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
@@ -82,7 +81,7 @@ def test_harvested_contexts_are_those_swift_saw(compose_cfg, tiny_stack, llm_ser
     assert record.status == "finished"
     typed = RunConfig.of(play_cfg)
     with open_pool(typed.env) as pool:
-        replays = replay_all(pool, [record], eval_settings(typed.eval, typed.env, typed.agent))
+        replays = replay_all(pool, [record], typed.eval.settings_for(typed.env, typed.agent))
     contexts = ContextBuilder.from_data_config(run.data)
     oracle = oracle_pairs(run.dataset)
     every_step = HarvestConfig(sage_rewarded=True, min_episode_score=0, drop_fatal=True)

@@ -108,7 +108,7 @@ def test_no_module_imports_from_its_own_layer_or_above() -> None:
 @pytest.mark.parametrize(
     "source, found",
     [
-        ("from swiftsage.evaluate.runner import Evaluator", ["1: env -> evaluate"]),
+        ("from swiftsage.evaluate.play.runner import Evaluator", ["1: env -> evaluate"]),
         ("import swiftsage.data.formats", ["1: env -> data"]),
         ("def f():\n    from swiftsage.agents import base", ["2: env -> agents"]),
         ("from swiftsage import config", ["1: env -> config"]),

@@ -13,13 +13,22 @@ from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.metrics import Bootstrap, BootstrapSettings, episode_metrics
-from swiftsage.evaluate.provenance import PROVENANCE_FILE, current_versions, record_provenance
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, StepLog, final_score
-from swiftsage.evaluate.report import Run, distinguishing_labels, paired_comparison, render_report
-from swiftsage.evaluate.results import Scoring, results_csv, results_markdown, summarize
-from swiftsage.evaluate.session import select_episodes
-from swiftsage.evaluate.sweep import RUN_POINTER, write_summary
+from swiftsage.evaluate.play.evaluation import select_episodes
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog, final_score
+from swiftsage.evaluate.reproduce.provenance import (
+    PROVENANCE_FILE,
+    current_versions,
+    record_provenance,
+)
+from swiftsage.evaluate.results.metrics import Bootstrap, BootstrapSettings, episode_metrics
+from swiftsage.evaluate.results.report import (
+    Run,
+    distinguishing_labels,
+    paired_comparison,
+    render_report,
+)
+from swiftsage.evaluate.results.sweep import RUN_POINTER, write_summary
+from swiftsage.evaluate.results.tables import Scoring, results_csv, results_markdown, summarize
 from swiftsage.tasks import TASKS
 
 ETO = Path(__file__).parent / "data" / "eto_sciworld.json"

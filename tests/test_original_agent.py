@@ -14,7 +14,7 @@ from swiftsage.baselines.rerank import SentenceReranker
 from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.env.grounding import ground_go_to
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.sage.sage import Sage

@@ -11,7 +11,7 @@ from recipes.bundle import bundle_run
 from recipes.play import play
 from swiftsage.agents.factory import agent_factory
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.records import RunRecords
+from swiftsage.evaluate.play.records import RunRecords
 from swiftsage.tasks import get_task
 
 ROOT = Path(__file__).resolve().parents[1]

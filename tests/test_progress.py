@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import io
 
-from swiftsage.evaluate.progress import EvalProgress
+from swiftsage.evaluate.play.progress import EvalProgress
 
 
 def test_the_bar_counts_steps_so_it_moves_before_an_episode_ends():

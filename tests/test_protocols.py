@@ -7,7 +7,7 @@ import pytest
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.session import protocol_card, published_note, select_episodes
+from swiftsage.evaluate.play.evaluation import protocol_card, published_note, select_episodes
 from swiftsage.tasks import TASK_IDS, TASKS
 
 OPTIONS = ("tales", "agentgym", "agentboard")

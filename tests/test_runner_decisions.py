@@ -10,8 +10,8 @@ import pytest
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
-from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.runner import Evaluator
+from swiftsage.evaluate.play.records import EpisodeLog
+from swiftsage.evaluate.play.runner import Evaluator
 
 
 class RankedProposer:

@@ -11,8 +11,8 @@ import pytest
 from swiftsage.agents.base import Decision, EpisodeInfo, Retry
 from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord
-from swiftsage.evaluate.runner import Evaluator
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord
+from swiftsage.evaluate.play.runner import Evaluator
 from swiftsage.llm.errors import BudgetExceeded
 
 pytestmark = pytest.mark.integration  # a real pool of simulators

@@ -10,7 +10,7 @@ from llm_server import Reply
 from recipes.evaluate import evaluate
 from swiftsage.agents.swiftsage import SwiftSageAgent
 from swiftsage.env.episode import StepRequest, take_step
-from swiftsage.evaluate.records import EpisodeLog
+from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.phrases import PhraseMatcher

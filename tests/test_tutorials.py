@@ -15,8 +15,8 @@ from llm_server import Reply
 from recipes.evaluate import evaluate
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.records import EpisodeLog
-from swiftsage.evaluate.session import protocol_card
+from swiftsage.evaluate.play.evaluation import protocol_card
+from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.tasks import TASKS
 

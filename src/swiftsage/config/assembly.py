@@ -14,7 +14,7 @@ from swiftsage.agents.base import Agent
 from swiftsage.agents.factory import agent_factory
 from swiftsage.config.identity import eval_folder
 from swiftsage.config.run import RunConfig
-from swiftsage.evaluate.session import EvalJob
+from swiftsage.evaluate.play.evaluation import EvalJob
 
 if TYPE_CHECKING:
     from swiftsage.swift.policy import SwiftPolicy

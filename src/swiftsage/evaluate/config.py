@@ -8,13 +8,24 @@ or a value of the wrong type fails when the config is composed.
 
 from __future__ import annotations
 
+import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from enum import StrEnum
+from typing import TYPE_CHECKING
 
 from omegaconf import MISSING
 
+from swiftsage.agents.config import AgentConfig
 from swiftsage.data.chat import ChatFormat
-from swiftsage.tasks import TASK_IDS
+from swiftsage.env.config import EnvConfig
+from swiftsage.errors import ConfigError
+from swiftsage.evaluate.results.metrics import BootstrapSettings
+from swiftsage.evaluate.results.tables import Scoring
+from swiftsage.tasks import TASK_IDS, resolve_tasks
+
+if TYPE_CHECKING:
+    from swiftsage.evaluate.play.runner import Proposer
 
 
 class EpisodeScore(StrEnum):
@@ -57,6 +68,29 @@ class PublishedRow:
     source: str = MISSING  # where it is printed (checked there)
 
 
+@dataclass(frozen=True)
+class EvalSettings:
+    """How episodes are run: ``eval/`` with the agent's own limits applied
+    (:meth:`EvalConfig.settings_for`)."""
+
+    simplifications: str
+    step_limit: int
+    resolve_ambiguity: bool
+    go_to_as_teleport: bool
+    batch_swift: bool
+    swift_candidates: int
+    step_limits: Mapping[str, int]  # per task, over step_limit
+    limit_moves: bool  # the simulator's move counter is held to the limit too
+
+    def limit_for(self, task_id: str) -> int:
+        """The step limit of ``task_id``'s episodes: its own, else the protocol's."""
+        return self.step_limits.get(task_id, self.step_limit)
+
+    def move_limit_for(self, task_id: str) -> int:
+        """The simulator's move limit: the step limit, or none (``sys.maxsize``)."""
+        return self.limit_for(task_id) if self.limit_moves else sys.maxsize
+
+
 @dataclass
 class EvalConfig:
     """Which test variations to play and how (the paper: test split, first 10 per task)."""
@@ -80,6 +114,47 @@ class EvalConfig:
     scoring: ScoringConfig = field(default_factory=ScoringConfig)
     metrics: MetricsConfig = field(default_factory=MetricsConfig)
     shard: str | None = MISSING
+
+    def step_limit_for(self, agent: AgentConfig) -> int:
+        """The step limit the run's episodes get: the agent's own if set, else ``eval``'s."""
+        if agent.step_limit is None:
+            key, limit, allowed = "eval.step_limit", self.step_limit, "an integer ≥ 1"
+        else:
+            key, limit, allowed = "agent.step_limit", agent.step_limit, "an integer ≥ 1 or null"
+        if limit < 1:
+            raise ConfigError(f"{key} must be {allowed}, got {limit!r}")
+        return limit
+
+    def limits_by_task(self) -> dict[str, int]:
+        """``eval.step_limits`` by task id (an unknown id lists the valid ones)."""
+        by_task = {str(k): int(v) for k, v in (self.step_limits or {}).items()}
+        resolve_tasks(list(by_task))
+        return by_task
+
+    def settings_for(
+        self, env: EnvConfig, agent: AgentConfig, policy: Proposer | None = None
+    ) -> EvalSettings:
+        """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident
+        Swift; the agent's own step limit and ambiguity answers (baselines) win over eval's
+        and env's."""
+        batch = self.batch_swift
+        if batch is None:
+            batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
+        ambiguity = agent.resolve_ambiguity
+        if ambiguity is None:
+            ambiguity = env.resolve_ambiguity
+        return EvalSettings(self.simplifications, self.step_limit_for(agent), ambiguity,
+                            self.go_to_as_teleport, batch, self.swift_candidates,
+                            self.limits_by_task(), self.limit_moves)  # fmt: skip
+
+    def scoring_rule(self) -> Scoring:
+        """How episodes and the overall mean are scored (``eval.scoring``)."""
+        return Scoring(str(self.scoring.episode), str(self.scoring.overall))
+
+    def bootstrap(self) -> BootstrapSettings:
+        """The confidence intervals' bootstrap (``eval.metrics``)."""
+        m = self.metrics
+        return BootstrapSettings(int(m.samples), float(m.confidence), int(m.seed))
 
 
 @dataclass

@@ -24,8 +24,8 @@ from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.env import EnvConfig, EnvPool, ScienceWorldSession, open_pool
 from swiftsage.env.session import SPLITS
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.bundle import saved_config
-from swiftsage.evaluate.records import EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.play.records import EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.reproduce.bundle import saved_config
 from swiftsage.tasks import get_task, resolve_tasks
 
 Catalog = Mapping[str, Mapping[str, Sequence[int]]]  # task id -> split -> variations

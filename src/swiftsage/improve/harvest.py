@@ -21,8 +21,8 @@ from swiftsage.env.episode import EpisodeSpec, StepRequest, start_episode, take_
 from swiftsage.env.records import StepRecord
 from swiftsage.env.session import ScienceWorldSession
 from swiftsage.errors import SwiftsageError
-from swiftsage.evaluate.records import EpisodeRecord
-from swiftsage.evaluate.runner import EvalSettings
+from swiftsage.evaluate.config import EvalSettings
+from swiftsage.evaluate.play.records import EpisodeRecord
 from swiftsage.improve.config import HarvestConfig
 from swiftsage.swift.context import ContextBuilder
 

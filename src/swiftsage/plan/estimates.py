@@ -7,7 +7,7 @@ import statistics
 from dataclasses import dataclass
 from pathlib import Path
 
-from swiftsage.evaluate.records import RunRecords
+from swiftsage.evaluate.play.records import RunRecords
 from swiftsage.llm.backend import load_litellm
 
 # tokens per action (prompt + completion) over all tasks, SwiftSage paper, appendix table

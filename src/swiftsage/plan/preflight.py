@@ -14,7 +14,6 @@ from hydra.utils import instantiate
 
 from swiftsage.config.run import RunConfig
 from swiftsage.errors import SwiftsageError
-from swiftsage.evaluate.session import step_limit_of, step_limits
 from swiftsage.llm.backend import LLM
 from swiftsage.llm.config import BudgetConfig
 from swiftsage.llm.credentials import read_api_key
@@ -52,8 +51,8 @@ def check_tasks(run: RunConfig, stages: Sequence[Stage]) -> list[str]:
         checks += [
             ("eval.tasks", lambda: resolve_tasks(run.eval.tasks)),
             ("eval.episodes", lambda: resolve_tasks(list(run.eval.episodes or {}))),
-            ("eval.step_limits", lambda: step_limits(run.eval.step_limits)),
-            ("step limit", lambda: step_limit_of(run.eval, run.agent)),
+            ("eval.step_limits", lambda: run.eval.limits_by_task()),
+            ("step limit", lambda: run.eval.step_limit_for(run.agent)),
         ]
         if run.eval.split not in SPLITS:
             problems.append(

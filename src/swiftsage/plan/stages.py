@@ -12,8 +12,7 @@ from pathlib import Path
 from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.errors import SwiftsageError
-from swiftsage.evaluate.records import RunRecords
-from swiftsage.evaluate.session import step_limit_of, step_limits
+from swiftsage.evaluate.play.records import RunRecords
 from swiftsage.plan.estimates import PerStep, is_paid, per_step, price_usd
 from swiftsage.swift.artifact import is_artifact
 from swiftsage.tasks import resolve_tasks
@@ -101,8 +100,8 @@ def evaluate_plan(run: RunConfig, folder: Path) -> StagePlan:
         return StagePlan(Stage.evaluate, folder, True, (f"all {total} episodes recorded",))
     agent = run.agent
     figures = per_step(run.runs, agent.name, agent.uses_llm)
-    limits = step_limits(run.eval.step_limits)
-    limit = max([step_limit_of(run.eval, agent), *limits.values()])
+    limits = run.eval.limits_by_task()
+    limit = max([run.eval.step_limit_for(agent), *limits.values()])
     steps = left * (figures.steps_per_episode or limit)
     bound = "" if figures.steps_per_episode else " (at most: the step limit)"
     work = [f"play {left} of {total} episodes ({done} recorded): ≈{steps:,.0f} steps{bound}"]

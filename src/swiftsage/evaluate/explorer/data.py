@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from swiftsage.evaluate.explorer.tags import TAG_LABELS, TagRules, episode_tags, trial_spans
-from swiftsage.evaluate.records import EpisodeRecord, StepLog
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog
 from swiftsage.tasks import TASK_IDS, get_task
 
 # the info keys the step view shows in their own columns

@@ -13,7 +13,7 @@ from omegaconf import OmegaConf
 from swiftsage.evaluate.config import ExplorerConfig
 from swiftsage.evaluate.explorer.data import RunData, page_data, representative
 from swiftsage.evaluate.explorer.tags import TagRules
-from swiftsage.evaluate.records import CONFIG_FILE, read_goals, run_records
+from swiftsage.evaluate.play.records import CONFIG_FILE, read_goals, run_records
 
 PLACEHOLDER = "__EXPLORER_DATA__"
 

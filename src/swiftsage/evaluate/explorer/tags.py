@@ -22,7 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from swiftsage.evaluate.config import ExplorerConfig
-from swiftsage.evaluate.records import EpisodeRecord, StepLog
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog
 
 TAG_LABELS = {
     "fatal_focus": "fatal focus −100",

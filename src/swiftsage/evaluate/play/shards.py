@@ -2,7 +2,7 @@
 
 Every shard writes its own records file in the run folder (``episodes.shard-I-of-N.jsonl``;
 an unsharded run writes ``episodes.jsonl``), held by a lock so that two processes never
-play the same shard at once; :class:`~swiftsage.evaluate.records.RunRecords` reads them as
+play the same shard at once; :class:`~swiftsage.evaluate.play.records.RunRecords` reads them as
 one.
 """
 

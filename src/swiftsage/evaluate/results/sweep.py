@@ -17,8 +17,8 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig, OmegaConf
 
-from swiftsage.evaluate.report import load_runs
-from swiftsage.evaluate.results import Row
+from swiftsage.evaluate.results.report import load_runs
+from swiftsage.evaluate.results.tables import Row
 
 log = logging.getLogger(__name__)
 

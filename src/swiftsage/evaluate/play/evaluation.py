@@ -16,12 +16,9 @@ from swiftsage.agents.config import AgentConfig
 from swiftsage.data.collect import describe_task
 from swiftsage.env import EnvConfig, EnvPool, open_pool
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.config import EvalConfig, ExplorerConfig
+from swiftsage.evaluate.config import EvalConfig, EvalSettings, ExplorerConfig
 from swiftsage.evaluate.explorer import oracle_runs, write_explorer
-from swiftsage.evaluate.metrics import BootstrapSettings
-from swiftsage.evaluate.plots import plot_trajectories
-from swiftsage.evaluate.provenance import provenance_line, record_provenance
-from swiftsage.evaluate.records import (
+from swiftsage.evaluate.play.records import (
     CONFIG_FILE,
     EpisodeLog,
     EpisodeRecord,
@@ -29,16 +26,17 @@ from swiftsage.evaluate.records import (
     finished_by_key,
     run_records,
 )
-from swiftsage.evaluate.results import (
+from swiftsage.evaluate.play.runner import Evaluator, Proposer, RunSummary
+from swiftsage.evaluate.play.shards import Shard, shard_lock
+from swiftsage.evaluate.reproduce.provenance import provenance_line, record_provenance
+from swiftsage.evaluate.results.plots import plot_trajectories
+from swiftsage.evaluate.results.tables import (
     Results,
-    Scoring,
     results_csv,
     results_markdown,
     summarize,
 )
-from swiftsage.evaluate.runner import EvalSettings, Evaluator, Proposer, RunSummary
-from swiftsage.evaluate.shards import Shard, shard_lock
-from swiftsage.evaluate.tracking import WandbTracker
+from swiftsage.evaluate.results.tracking import WandbTracker
 from swiftsage.tasks import TASK_IDS, resolve_tasks
 
 log = logging.getLogger(__name__)
@@ -73,40 +71,6 @@ class EvalJob:
     @property
     def digest(self) -> str:
         return self.folder.name
-
-
-def step_limit_of(protocol: EvalConfig, agent: AgentConfig) -> int:
-    """The step limit the run's episodes get: the agent's own if set, else ``eval``'s."""
-    if agent.step_limit is None:
-        key, limit, allowed = "eval.step_limit", protocol.step_limit, "an integer ≥ 1"
-    else:
-        key, limit, allowed = "agent.step_limit", agent.step_limit, "an integer ≥ 1 or null"
-    if limit < 1:
-        raise ConfigError(f"{key} must be {allowed}, got {limit!r}")
-    return limit
-
-
-def eval_settings(
-    protocol: EvalConfig, env: EnvConfig, agent: AgentConfig, policy: Proposer | None = None
-) -> EvalSettings:
-    """The runner's settings; ``eval.batch_swift: null`` batches only a GPU-resident Swift;
-    the agent's own step limit and ambiguity answers (baselines) win over eval's and env's."""
-    batch = protocol.batch_swift
-    if batch is None:
-        batch = str(getattr(policy, "device", "cpu")).startswith("cuda")
-    ambiguity = agent.resolve_ambiguity
-    if ambiguity is None:
-        ambiguity = env.resolve_ambiguity
-    return EvalSettings(protocol.simplifications, step_limit_of(protocol, agent), ambiguity,
-                        protocol.go_to_as_teleport, batch, protocol.swift_candidates,
-                        step_limits(protocol.step_limits), protocol.limit_moves)  # fmt: skip
-
-
-def step_limits(limits: Mapping[str, int] | None) -> dict[str, int]:
-    """``eval.step_limits`` by task id (an unknown id lists the valid ones)."""
-    by_task = {str(k): int(v) for k, v in (limits or {}).items()}
-    resolve_tasks(list(by_task))
-    return by_task
 
 
 def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]]:
@@ -150,7 +114,7 @@ def _no_episodes(protocol: EvalConfig) -> NoReturn:
 def protocol_card(e: EvalConfig, episodes: list[tuple[str, int]]) -> str:
     """One paragraph: where the protocol comes from, what it plays, how it scores."""
     tasks = sorted({t for t, _ in episodes}, key=TASK_IDS.index)
-    limits = step_limits(e.step_limits)
+    limits = e.limits_by_task()
     if limits:
         low, high = min(limits.values()), max(limits.values())
         others = "" if set(tasks) <= set(limits) else f" (others {e.step_limit})"
@@ -181,7 +145,7 @@ def evaluate_agent(
     shard = Shard.parse(protocol.shard)
     if job.env.worlds_per_jvm < 1:
         raise ConfigError(f"env.worlds_per_jvm must be ≥ 1, got {job.env.worlds_per_jvm}")
-    settings = eval_settings(protocol, job.env, agent, policy)
+    settings = protocol.settings_for(job.env, agent, policy)
     folder.mkdir(parents=True, exist_ok=True)
     versions = record_provenance(folder, has_records=bool(run_records(folder)))
     records_path = folder / shard.log_name
@@ -213,12 +177,12 @@ def conclude_run(
         outcomes,
         agent.name,
         agent.paper_row,
-        scoring=scoring_from(protocol),
-        bootstrap=bootstrap_from(protocol),
+        scoring=protocol.scoring_rule(),
+        bootstrap=protocol.bootstrap(),
     )
     oracle = records if agent.name == "oracle" else _oracle_records(job.runs, settings, wanted)
     notes = [*published_note(protocol), oracle_note(episodes, oracle), provenance_line(versions)]
-    limit = "per-task step limits" if protocol.step_limits else step_limit_of(protocol, agent)
+    limit = "per-task step limits" if protocol.step_limits else protocol.step_limit_for(agent)
     table = results_markdown(results, step_limit=limit, paper_row=agent.paper_row,
                              card=protocol_card(protocol, episodes), notes=notes)  # fmt: skip
     _write(folder / "results.md", table)
@@ -234,15 +198,6 @@ def conclude_run(
     if job.explorer.enabled:
         write_explorer(folder, job.explorer, oracle_runs(job.runs))
     return EvalRun(folder, summary, results, table, plot)
-
-
-def scoring_from(protocol: EvalConfig) -> Scoring:
-    return Scoring(str(protocol.scoring.episode), str(protocol.scoring.overall))
-
-
-def bootstrap_from(protocol: EvalConfig) -> BootstrapSettings:
-    m = protocol.metrics
-    return BootstrapSettings(int(m.samples), float(m.confidence), int(m.seed))
 
 
 def published_note(protocol: EvalConfig) -> list[str]:
@@ -309,9 +264,9 @@ def _oracle_records(runs: Path, settings: EvalSettings, wanted: set) -> list[Epi
     found = []
     for path in sorted((runs / "oracle").glob(f"*/{CONFIG_FILE}")):
         other = OmegaConf.load(path).eval
+        limits = {str(k): int(v) for k, v in other.get("step_limits", {}).items()}
         theirs = replace(settings, simplifications=other.simplifications,
-                         step_limit=other.step_limit,
-                         step_limits=step_limits(other.get("step_limits")),
+                         step_limit=other.step_limit, step_limits=limits,
                          limit_moves=other.get("limit_moves", True))  # fmt: skip
         found += [
             r

@@ -18,10 +18,11 @@ from typing import Any
 from swiftsage.agents.base import Agent, Decision, EpisodeInfo
 from swiftsage.env import EnvConfig, open_pool
 from swiftsage.env.view import EnvView
-from swiftsage.evaluate.bundle import Bundle, recorded_calls
-from swiftsage.evaluate.provenance import SIMULATOR_KEY, current_versions
-from swiftsage.evaluate.records import EpisodeLog, EpisodeRecord, finished_by_key, run_records
-from swiftsage.evaluate.runner import EvalSettings, Evaluator
+from swiftsage.evaluate.config import EvalSettings
+from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.play.runner import Evaluator
+from swiftsage.evaluate.reproduce.bundle import Bundle, recorded_calls
+from swiftsage.evaluate.reproduce.provenance import SIMULATOR_KEY, current_versions
 from swiftsage.llm.cache import CachedResponse, ResponseCache
 
 log = logging.getLogger(__name__)

@@ -15,14 +15,14 @@ from typing import Any
 
 from omegaconf import OmegaConf
 
-from swiftsage.evaluate.metrics import (
+from swiftsage.evaluate.play.records import CONFIG_FILE, EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.results.metrics import (
     Bootstrap,
     BootstrapSettings,
     episode_metrics,
     paired_differences,
 )
-from swiftsage.evaluate.records import CONFIG_FILE, EpisodeRecord, finished_by_key, run_records
-from swiftsage.evaluate.results import DEFAULT_BOOTSTRAP, Results, side_by_side, summarize
+from swiftsage.evaluate.results.tables import DEFAULT_BOOTSTRAP, Results, side_by_side, summarize
 from swiftsage.mappings import load_mapping, to_dict
 from swiftsage.tasks import TASK_IDS
 

@@ -1,7 +1,7 @@
 """Results tables, always recomputed from episode records (paper Tables 1 and 4 layout).
 
 The Table-1 and Table-4 columns come first, unchanged; the metrics of
-:mod:`swiftsage.evaluate.metrics` (intervals, strict score, success, maximum score, fatal
+:mod:`swiftsage.evaluate.results.metrics` (intervals, strict score, success, maximum score, fatal
 mistakes, steps to success) follow them.
 """
 
@@ -11,9 +11,14 @@ import statistics
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, replace
 
-from swiftsage.evaluate.metrics import Bootstrap, BootstrapSettings, Interval, episode_metrics
-from swiftsage.evaluate.paper import PAPER_SCORES
-from swiftsage.evaluate.records import EpisodeRecord
+from swiftsage.evaluate.play.records import EpisodeRecord
+from swiftsage.evaluate.results.metrics import (
+    Bootstrap,
+    BootstrapSettings,
+    Interval,
+    episode_metrics,
+)
+from swiftsage.evaluate.results.paper import PAPER_SCORES
 from swiftsage.tasks import TASK_IDS, get_task
 
 GROUPS = {"S": "Short", "M": "Medium", "L": "Long"}

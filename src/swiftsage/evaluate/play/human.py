@@ -12,11 +12,11 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Any, NoReturn, Protocol
+from typing import Any, Protocol
 
 from swiftsage.env.gym import ScienceWorldEnv
-from swiftsage.errors import ConfigError, SwiftsageError
-from swiftsage.evaluate.records import EpisodeRecord, StepLog, final_score
+from swiftsage.errors import SwiftsageError
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog, final_score
 
 MODULE = "human"  # the module of every step a person chose
 QUIT = "the player quit"
@@ -169,11 +169,3 @@ def human_record(
                          config_hash=config_hash, status="finished", score=played.score,
                          steps=tuple(played.steps), seconds=played.seconds,
                          end_reason=played.end_reason)  # fmt: skip
-
-
-def refuse_evaluate(**_: object) -> NoReturn:
-    """``agent=human``'s ``build``: a person plays through ``recipe=play``, not the runner."""
-    raise ConfigError(
-        "agent=human is a person at a terminal: play with `python run.py recipe=play "
-        "eval.tasks=[TASK]` instead of recipe=evaluate"
-    )

@@ -4,7 +4,6 @@ them, agents' decisions (their LLM calls) overlapping on threads."""
 from __future__ import annotations
 
 import logging
-import sys
 import time
 import traceback
 from collections import deque
@@ -19,9 +18,10 @@ from swiftsage.env.episode import EpisodeSpec, StepRequest, start_episode, take_
 from swiftsage.env.grounding import ground_go_to
 from swiftsage.env.session import episode_seed
 from swiftsage.env.view import EnvView
-from swiftsage.evaluate.decisions import Decisions
-from swiftsage.evaluate.progress import EvalProgress
-from swiftsage.evaluate.records import (
+from swiftsage.evaluate.config import EvalSettings
+from swiftsage.evaluate.play.decisions import Decisions
+from swiftsage.evaluate.play.progress import EvalProgress
+from swiftsage.evaluate.play.records import (
     EpisodeKey,
     EpisodeLog,
     EpisodeRecord,
@@ -37,29 +37,6 @@ log = logging.getLogger(__name__)
 
 class Proposer(Protocol):
     def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]: ...
-
-
-@dataclass(frozen=True)
-class EvalSettings:
-    """How episodes are run: ``eval/`` with the agent's own limits applied
-    (``swiftsage.evaluate.session.eval_settings``)."""
-
-    simplifications: str
-    step_limit: int
-    resolve_ambiguity: bool
-    go_to_as_teleport: bool
-    batch_swift: bool
-    swift_candidates: int
-    step_limits: Mapping[str, int]  # per task, over step_limit
-    limit_moves: bool  # the simulator's move counter is held to the limit too
-
-    def limit_for(self, task_id: str) -> int:
-        """The step limit of ``task_id``'s episodes: its own, else the protocol's."""
-        return self.step_limits.get(task_id, self.step_limit)
-
-    def move_limit_for(self, task_id: str) -> int:
-        """The simulator's move limit: the step limit, or none (``sys.maxsize``)."""
-        return self.limit_for(task_id) if self.limit_moves else sys.maxsize
 
 
 @dataclass

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from swiftsage.evaluate.records import EpisodeRecord
+from swiftsage.evaluate.play.records import EpisodeRecord
 
 Interval = tuple[float, float]
 

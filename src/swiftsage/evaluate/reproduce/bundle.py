@@ -4,7 +4,7 @@ A bundle (``bundle.tar.gz``) holds the run's resolved config (secrets were remov
 was saved), its finished episode records (Swift's ranked candidates are in the steps), the
 cached LLM response of every call the records name, the train-split oracle trajectories
 its prompts drew demonstrations from, the Swift checkpoint's id and content hash, and the
-versions it was made with. :mod:`swiftsage.evaluate.verify` replays it offline.
+versions it was made with. :mod:`swiftsage.evaluate.reproduce.verify` replays it offline.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from omegaconf import DictConfig, OmegaConf
 
 from swiftsage.agents.config import AgentConfig, Part
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.provenance import current_versions, read_provenance
-from swiftsage.evaluate.records import EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.play.records import EpisodeRecord, finished_by_key, run_records
+from swiftsage.evaluate.reproduce.provenance import current_versions, read_provenance
 from swiftsage.llm.cache import ResponseCache
 from swiftsage.llm.config import LLMConfig
 from swiftsage.mappings import as_mapping, load_mapping

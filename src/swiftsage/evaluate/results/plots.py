@@ -6,7 +6,7 @@ import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
-from swiftsage.evaluate.records import EpisodeRecord
+from swiftsage.evaluate.play.records import EpisodeRecord
 from swiftsage.tasks import TASKS
 
 COLOURS = {"oracle": "0.6", "swiftsage": "tab:blue", "react": "tab:red"}

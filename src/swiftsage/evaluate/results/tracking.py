@@ -12,8 +12,8 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from swiftsage.evaluate.records import EpisodeRecord
-from swiftsage.evaluate.results import Results
+from swiftsage.evaluate.play.records import EpisodeRecord
+from swiftsage.evaluate.results.tables import Results
 
 
 class WandbTracker:
