@@ -29,7 +29,7 @@ from pathlib import Path
 import torch
 
 from common import TINY, assemble_agents, compose_run, tiny_stack
-from llm_server import Reply, ScriptedLLMServer
+from helpers.llm_server import Reply, ScriptedLLMServer
 from swiftsage.config.run import RunConfig
 from swiftsage.env import EnvConfig, open_pool
 from swiftsage.evaluate.play.evaluation import select_episodes

@@ -160,7 +160,7 @@ def _our_episodes(
     episodes: list[tuple[str, int]],
 ) -> dict[Any, Played]:
     """Our agent's episodes through the evaluator, the LLM scripted."""
-    from llm_server import ScriptedLLMServer
+    from helpers.llm_server import ScriptedLLMServer
     from swiftsage.agents.factory import agent_factory
     from swiftsage.llm import LLM
     from swiftsage.sage.sage import Sage

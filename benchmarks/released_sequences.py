@@ -268,7 +268,7 @@ class Watched:
 def scripted_responder(counter: list[int]) -> Any:
     """The scripted LLM server's answers: Sage's (plan, grounding, select) or, for a
     ReAct transcript, ReAct's next line; from the state ``CURRENT`` holds."""
-    from llm_server import Reply
+    from helpers.llm_server import Reply
 
     lock = threading.Lock()
 

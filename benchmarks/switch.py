@@ -4,7 +4,7 @@
 
 Swift is the tiny offline one (data=tiny, model=t5_tiny; prepared and trained first if
 missing, under artifacts/). Sage is scripted: the project's test server for
-OpenAI-compatible chat completions (``tests/llm_server.py``) answers every planning call
+OpenAI-compatible chat completions (``tests/helpers/llm_server.py``) answers every planning call
 with one fixed plan and every grounding call with one fixed three-action buffer, so both
 presets get the same Sage and only the switch, focus, buffer and stop rules differ
 (``switch=paper prompt=sage_paper`` vs ``switch=original prompt=sage_original``). Prompt
@@ -26,7 +26,7 @@ from pathlib import Path
 import torch
 
 from common import assemble_agents, tiny_stack
-from llm_server import Reply, ScriptedLLMServer
+from helpers.llm_server import Reply, ScriptedLLMServer
 from swiftsage.env import open_pool
 from swiftsage.evaluate.play.evaluation import select_episodes
 from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord

@@ -22,7 +22,7 @@ from pathlib import Path
 import torch
 
 from common import TINY, compose_config, tiny_stack
-from llm_server import Reply, ScriptedLLMServer
+from helpers.llm_server import Reply, ScriptedLLMServer
 from recipes.bundle import bundle_run
 from recipes.evaluate import evaluate
 from recipes.verify import replay_bundle

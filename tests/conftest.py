@@ -10,12 +10,12 @@ from pathlib import Path
 import pytest
 from omegaconf import DictConfig
 
-from llm_server import ScriptedLLMServer
-from shipped import compose_config
+from helpers.llm_server import ScriptedLLMServer
+from helpers.shipped import compose_config
+from helpers.tiers import FastTierGuard, fast_test, mark_integration
 from swiftsage.config.run import RunConfig
 from swiftsage.env import EnvConfig, JvmOptions, ScienceWorldSession, jvm_options
 from swiftsage.evaluate.config import EvalSettings
-from tiers import FastTierGuard, fast_test, mark_integration
 
 os.environ.setdefault("WANDB_MODE", "offline")
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
@@ -37,7 +37,7 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 
 
 # A fast-tier test may not launch a JVM or another Python process, in its fixtures
-# (whatever their scope) or its body: see tests/tiers.py.
+# (whatever their scope) or its body: see tests/helpers/tiers.py.
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_setup(item: pytest.Item) -> Iterator[None]:
     with _GUARD.watching(fast_test(item)):
@@ -108,7 +108,7 @@ def jvm(env_config) -> JvmOptions:
 
 @pytest.fixture
 def llm_server() -> Iterator[ScriptedLLMServer]:
-    """A scripted OpenAI-compatible server on 127.0.0.1 (see ``tests/llm_server.py``)."""
+    """A scripted OpenAI-compatible server on 127.0.0.1 (see ``tests/helpers/llm_server.py``)."""
     with ScriptedLLMServer() as server:
         yield server
 

@@ -14,7 +14,9 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "src" / "swiftsage"
+from helpers.paths import ROOT
+
+SRC = ROOT / "src" / "swiftsage"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
     ("errors",),  # the project's exception types

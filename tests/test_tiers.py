@@ -8,7 +8,7 @@ from contextlib import suppress
 
 import pytest
 
-from tiers import FastTierGuard, OutOfTier
+from helpers.tiers import FastTierGuard, OutOfTier
 
 FAST = "tests/test_x.py::test_fast"
 

@@ -1,0 +1,1 @@
+"""What the tests share: the scripted LLM server, episode starters, shipped configs, tiers."""

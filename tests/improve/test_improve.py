@@ -1,0 +1,157 @@
+"""``recipe=improve``: the play split rule, the gold-path expert over real litellm, the
+harvest's contexts (those Swift saw), the mixed dataset, the report, and (slow) the loop."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+from datasets import load_from_disk
+
+from helpers.llm_server import Reply
+from recipes.evaluate import evaluate
+from recipes.improve import improve, improve_settings, prepared_episodes, with_protocol
+from swiftsage.config.run import RunConfig
+from swiftsage.data.trajectories import TrajectoryStore
+from swiftsage.env import open_pool
+from swiftsage.errors import ConfigError
+from swiftsage.evaluate.play.records import run_records
+from swiftsage.improve.config import HarvestConfig, MixConfig
+from swiftsage.improve.expert import GoldPathExpert, expert_path
+from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
+from swiftsage.improve.mixing import mix_dataset, oracle_pairs
+from swiftsage.improve.report import RoundRow, improve_markdown
+from swiftsage.sage.memory import SageState
+from swiftsage.swift.context import ContextBuilder
+from swiftsage.swift.policy import SwiftPolicy
+
+
+def test_a_test_split_is_played_only_when_asked_for(compose_cfg):
+    with pytest.raises(ConfigError, match=r"improve\.play\.allow_test=true"):
+        improve_settings(compose_cfg("recipe=improve", "improve.play.split=test"))
+    allowed = compose_cfg("recipe=improve", "improve.play.split=test",
+                          "improve.play.allow_test=true")  # fmt: skip
+    assert improve_settings(allowed).play.split == "test"
+    with pytest.raises(ConfigError, match=r"improve\.rounds"):
+        improve_settings(compose_cfg("recipe=improve", "improve.rounds=0"))
+
+
+def expert_server(llm_server, trajectories: Path) -> GoldPathExpert:
+    """The scripted server answering every request with the gold-path expert."""
+    expert = GoldPathExpert(trajectories)
+    llm_server.responder = lambda body: Reply(expert.answer(body["messages"]))
+    return expert
+
+
+def test_the_expert_grounds_the_gold_paths_next_actions_through_litellm(
+    compose_run, prepared_tiny, llm_server, tmp_path
+):
+    expert_server(llm_server, prepared_tiny / "trajectories")
+    run = compose_run(
+        "data=tiny", "llm=vllm", "llm.model=openai/expert", f"llm.api_base={llm_server.base_url}",
+        f"paths.artifacts={prepared_tiny}", f"llm.cache_dir={tmp_path}",
+    )  # fmt: skip
+    sage = run.parts().sage
+    trajectory = next(t for t in TrajectoryStore(run.trajectories) if t.task_id == "4-2")
+    path = expert_path(trajectory)
+    cut = next(i for i, s in enumerate(trajectory.steps) if s.action.startswith("focus on"))
+    state = SageState.before_step(trajectory, cut)
+    plan = sage.plan(state)
+    grounding = sage.ground(state, plan)
+    done = path.index(trajectory.steps[cut].action)
+    assert grounding.actions == path[done : done + 5]
+    assert llm_server.count == 2  # plan and ground, no re-prompt
+    assert f"variation {trajectory.variation}" in plan.text
+
+
+def test_harvested_contexts_are_those_swift_saw(compose_cfg, tiny_stack, llm_server, tmp_path):
+    """A SwiftSage episode with the expert as Sage: every harvested Swift step's context
+    makes the same Swift propose exactly the candidates it recorded at that step."""
+    cfg = compose_cfg(*tiny_stack, "recipe=improve", "agent=swiftsage", "llm=vllm",
+                      "llm.model=openai/expert", f"llm.api_base={llm_server.base_url}",
+                      f"llm.cache_dir={tmp_path / 'cache'}", f"paths.outputs={tmp_path}",
+                      "eval.step_limit=12", "explorer.enabled=false")  # fmt: skip
+    run = RunConfig.of(cfg)
+    expert_server(llm_server, run.trajectories)
+    episodes = prepared_episodes(run.dataset, "train", 1)
+    play_cfg = with_protocol(cfg, "improve_play", "train", {"4-2": episodes["4-2"]}, None)
+    played = evaluate(play_cfg, tmp_path / "play")
+    [record] = run_records(played.folder)
+    assert record.status == "finished"
+    typed = RunConfig.of(play_cfg)
+    with open_pool(typed.env) as pool:
+        replays = replay_all(pool, [record], typed.eval.settings_for(typed.env, typed.agent))
+    contexts = ContextBuilder.from_data_config(run.data)
+    oracle = oracle_pairs(run.dataset)
+    every_step = HarvestConfig(sage_rewarded=True, min_episode_score=0, drop_fatal=True)
+    harvest = harvest_round(1, [record], replays, contexts, every_step, set(oracle), oracle, "p")
+    assert replays[("4-2", record.variation)].diverged_at is None
+    assert harvest.examples and harvest.counts.new == len(harvest.examples)
+    policy = SwiftPolicy.from_artifact(run.swift, num_beams=5, num_return_sequences=5,
+                                       max_new_tokens=16)  # fmt: skip
+    swift_steps = [e for e in harvest.examples if e["module"] == "swift"]
+    assert swift_steps
+    for example in swift_steps:
+        step = record.steps[example["step"]]
+        assert policy.propose([example["input"]], len(step.candidates))[0] == list(step.candidates)
+        assert example["target"] == step.executed and example["round"] == 1
+        assert example["episode"] == f"p/4-2/{record.variation}"
+    # the same episode harvested again gives nothing new: duplicates are counted, not kept
+    seen = set(oracle) | {(e["input"], e["target"]) for e in harvest.examples}
+    again = harvest_round(2, [record], replays, contexts, every_step, seen, oracle, "p")
+    assert not again.examples and again.counts.duplicates_earlier == len(harvest.examples)
+    with pytest.raises(EmptyHarvest, match="round 2's harvest found no new Swift example"):
+        require_examples(again, every_step)
+
+
+def test_the_mixed_dataset_weights_sources_and_keeps_provenance(prepared_tiny, compose_run):
+    run = compose_run("data=tiny", f"paths.artifacts={prepared_tiny}")
+    oracle = load_from_disk(str(run.dataset / "dataset"))
+    harvested = [
+        {"input": f"context {i}", "target": "focus on cupboard", "task_id": "4-2", "variation": 3,
+         "step": i, "module": "sage", "round": 1, "episode": "swiftsage/abc/4-2/3"}
+        for i in range(4)
+    ]  # fmt: skip
+    mixed = mix_dataset(prepared_tiny, run.dataset, harvested, MixConfig(1.0, 2.5, 0))
+    train = load_from_disk(str(mixed.path / "dataset"))["train"]
+    assert mixed.oracle == len(oracle["train"]) and mixed.harvested == 10  # 2 x 4 + half of 4
+    assert len(train) == mixed.oracle + mixed.harvested
+    assert sorted(set(train["module"])) == ["oracle", "sage"]
+    assert train["input"].count("context 0") + train["input"].count("context 1") >= 4
+    dev = load_from_disk(str(mixed.path / "dataset"))["dev"]
+    assert dev["input"] == oracle["dev"]["input"]  # every round selects on the oracle's dev
+    lines = (mixed.path / "harvest.jsonl").read_text().splitlines()
+    assert [json.loads(line) for line in lines] == harvested
+    assert mix_dataset(prepared_tiny, run.dataset, harvested, MixConfig(1.0, 2.5, 0)) == mixed
+
+
+@pytest.mark.slow
+def test_the_loop_runs_a_round_and_reuses_it(compose_cfg, tiny_stack, tmp_path):
+    """recipe=improve with the gold-path expert: round 1 fine-tunes from round 0's Swift,
+    its dev run is an ordinary run, and a rerun reuses every stage."""
+    cfg = compose_cfg(*tiny_stack, "recipe=improve", "llm=gold_expert", "logger=csv",
+                      "improve.rounds=1", "improve.max_steps=4", "eval.step_limit=20",
+                      "improve.play.variations_per_task=2", f"paths.outputs={tmp_path}",
+                      "explorer.enabled=false")  # fmt: skip
+    rows = improve(cfg, tmp_path / "out")
+    assert [r.round for r in rows] == [0, 1] and rows[1].harvested > 0 and rows[1].used > 0
+    text = (tmp_path / "out" / "improve.md").read_text()
+    assert "| 1 |" in text and (tmp_path / "out" / "improve.png").stat().st_size > 0
+    assert "paired" in (tmp_path / "out" / "round_1" / "report.md").read_text().lower()
+    config = (Path(rows[1].run) / "config.yaml").read_text()
+    assert "_improve1" in config and "Pretrained" in config
+    assert improve(cfg, tmp_path / "again") == rows
+
+
+def test_the_report_writes_intervals_and_unpriced_costs():
+    rows = [
+        RoundRow(0, "runs/a", 6, 40.0, 20.0, 60.0, 33.3, 0.0, 66.7, 70.0, 30.0, 2.0, 4.0,
+                 3000.0, 120.0, None, 0, 0),
+        RoundRow(1, "runs/b", 6, 45.0, 25.0, 65.0, 50.0, 16.7, 83.3, 90.0, 10.0, 0.5, 1.0,
+                 800.0, 30.0, 0.0123, 12, 24),
+    ]  # fmt: skip
+    text = improve_markdown(rows, ["a note"])
+    assert "| 0 | 6 | 40.0 [20.0, 60.0] | 33.3 [0.0, 66.7] | 70.0 | 30.0 | 2.00 | 4.00 |" in text
+    assert "| — | 0 | 0 |" in text and "| 0.0123 | 12 | 24 |" in text
+    assert "- round 1: `runs/b`" in text and text.rstrip().endswith("a note")
