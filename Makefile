@@ -47,8 +47,8 @@ test: install  ## install, then run the default test suite, both tiers (10–16 
 	$(PY) -m pytest -m "not slow" -q
 
 .PHONY: test-fast
-test-fast: install  ## the fast tier only: no simulator, training or Python subprocesses (~3 min)
-	$(PY) -m pytest -m "not slow and not integration" -q
+test-fast: install  ## the fast tier only, one worker per core: no simulator, training or subprocesses (~1 min)
+	$(PY) -m pytest -n auto --dist worksteal -m "not slow and not integration" -q
 
 test-all: install  ## every test, the slow ones too
 	$(PY) -m pytest -q

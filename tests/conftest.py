@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import copy
 import os
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -58,19 +57,9 @@ def pytest_runtest_teardown(item: pytest.Item) -> Iterator[None]:
 
 @pytest.fixture(scope="session")
 def compose_cfg() -> Callable[..., DictConfig]:
-    """Compose the project's config in-process, as ``run.py`` would.
-
-    Each distinct list of overrides is composed once per session (a composition costs
-    ~0.3 s of CPU, a copy ~10 ms); every call gets its own deep copy.
-    """
-    composed: dict[tuple[str, ...], DictConfig] = {}
-
-    def _compose(*overrides: str) -> DictConfig:
-        if overrides not in composed:
-            composed[overrides] = compose_config(*overrides)
-        return copy.deepcopy(composed[overrides])
-
-    return _compose
+    """Compose the project's config in-process, as ``run.py`` would (each call gets its
+    own copy; see ``helpers/shipped.py`` for what is composed once per session)."""
+    return compose_config
 
 
 @pytest.fixture(scope="session")

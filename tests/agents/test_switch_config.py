@@ -6,6 +6,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.agents.config import OriginalSwitchConfig
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
@@ -51,6 +52,7 @@ def test_the_per_task_tables_name_known_tasks(compose_cfg):
     assert set(tables) <= set(TASK_IDS)
 
 
+@COMPOSES_EVERY_OPTION
 def test_every_rule_overrides_alone(compose_cfg):
     values = {"int": ("7", 7), "bool": ("false", False), "str | None": ("some/model", "some/model")}
     overrides = {name: values[kind] for name, kind in SCALARS.items()}
@@ -64,6 +66,7 @@ def test_every_rule_overrides_alone(compose_cfg):
     assert {k for k in base if base[k] != one[k]} == {"blind_trials"}
 
 
+@COMPOSES_EVERY_OPTION
 def test_every_filter_rule_composes(compose_cfg):
     names = [f.name for f in fields(FilterRules)]
     cfg = compose_cfg("switch=original", *(

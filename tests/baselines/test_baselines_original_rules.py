@@ -7,6 +7,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from hydra.utils import instantiate
 
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.baselines.config import Nearest, OriginalGroundingConfig
 from swiftsage.baselines.original import (
     CandidateFilter,
@@ -196,6 +197,7 @@ PRESETS = {
 }
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize(("agent", "preset"), [(a, p) for a, ps in PRESETS.items() for p in ps])
 def test_every_rules_preset_composes_and_builds(compose_cfg, agent, preset):
     cfg = compose_cfg(f"agent={agent}", f"agent/rules={preset}")
@@ -214,6 +216,7 @@ def limit_of(run) -> int:
     return run.eval.step_limit_for(run.agent)
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize(
     ("experiment", "preset"),
     [

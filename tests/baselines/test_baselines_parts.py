@@ -8,6 +8,7 @@ from hydra.errors import ConfigCompositionException
 from hydra.utils import instantiate
 
 from helpers.paths import CONF, TRAJECTORIES
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.baselines.demos import TrajectoryDemos, demos_from_config
 from swiftsage.baselines.parsing import parse_candidates, parse_step
 from swiftsage.baselines.subgoals import SubgoalWriter
@@ -61,6 +62,7 @@ def test_every_prompt_option_is_tested_here_or_with_sage():
     assert sorted([*SAGE_PROMPTS, *BASELINE_PROMPTS]) == options
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", sorted(BASELINE_PROMPTS))
 def test_every_baseline_prompt_builds_its_agent(compose_run, option):
     from swiftsage.agents.react import ReActAgent

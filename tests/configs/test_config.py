@@ -1,10 +1,13 @@
 """Every option of the data/ and env/ groups composes; mistakes fail at composition."""
 
 import pytest
+from hydra import compose, initialize_config_dir
 from hydra.errors import ConfigCompositionException, MissingConfigException
 from omegaconf import DictConfig, OmegaConf
 
 from helpers.paths import CONF
+from helpers.shipped import compose_config
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
 from swiftsage.config.run import RunConfig
 from swiftsage.data.config import DataConfig
@@ -17,6 +20,7 @@ def options(group: str) -> list[str]:
     return sorted(p.stem for p in (CONF / group).glob("*.yaml"))
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("data"))
 def test_every_data_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"data={option}")
@@ -24,6 +28,7 @@ def test_every_data_option_composes(compose_cfg, option):
     assert cfg.data.k >= 1
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("env"))
 def test_every_env_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"env={option}")
@@ -54,6 +59,7 @@ def test_unknown_option_lists_the_available_ones(compose_cfg):
         compose_cfg("data=nope")
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("agent"))
 def test_every_agent_option_composes_and_builds(compose_cfg, option):
     from hydra.utils import instantiate
@@ -102,18 +108,21 @@ def test_a_misspelt_key_in_an_experiment_file_fails_at_composition(
         compose_cfg("+experiment=mine", f"hydra.searchpath=[file://{tmp_path}]")
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("switch"))
 def test_every_switch_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"switch={option}")
     assert cfg.switch.stuck_window >= 1 and cfg.switch.max_buffer_failures >= 1
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("eval"))
 def test_every_eval_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"eval={option}")
     assert cfg.eval.split in ("train", "dev", "test") and cfg.eval.step_limit >= 1
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("experiment"))
 def test_every_experiment_composes(compose_cfg, option):
     cfg = compose_cfg(f"+experiment={option}")
@@ -133,6 +142,7 @@ def test_a_command_line_choice_beats_the_experiments(compose_cfg):
     assert cfg.llm.name == "claude" and cfg.model.name == "swift_sw"
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("agent/rules"))
 def test_every_agent_rules_preset_composes_and_builds(compose_cfg, option):
     from hydra.utils import instantiate
@@ -184,3 +194,23 @@ def test_a_config_saved_before_keys_were_added_reads_at_their_old_values(compose
     assert run.agent.validity == "accepted" and run.switch.validity == "accepted"
     assert run.agent.build.validity == "accepted" and run.model.runtime == "torch"
     assert run.eval.published == []
+
+
+@pytest.mark.parametrize(
+    "overrides",
+    [
+        ("agent=swiftsage", "agent.stop.max_steps=7", "progress=false"),
+        ("+experiment=swiftsage_gpt4", "eval.tasks=[4-2]", "llm.temperature=0.5"),
+        ("recipe=train", "data=tiny", "model=t5_tiny", "trainer.max_steps=3"),
+    ],
+)
+def test_the_shared_composition_is_hydras_own(overrides):
+    """``compose_cfg`` composes the group choices once and applies the values to a copy:
+    the result is the config Hydra composes from the whole command line."""
+    with initialize_config_dir(config_dir=str(CONF), version_base="1.3"):
+        direct = compose("config", overrides=list(overrides))
+    shared = compose_config(*overrides)
+    assert OmegaConf.to_container(shared) == OmegaConf.to_container(direct)
+    assert OmegaConf.get_type(shared.agent) is OmegaConf.get_type(direct.agent)
+    with pytest.raises(ConfigCompositionException, match="max_stepz"):
+        compose_config(*overrides[:1], "agent.stop.max_stepz=7")

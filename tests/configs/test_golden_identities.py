@@ -15,11 +15,13 @@ from hydra.core.override_parser.overrides_parser import OverridesParser
 from omegaconf import DictConfig
 
 from helpers.paths import CONF, GOLDEN
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.config.identity import run_identity
 from swiftsage.config.paths import run_folder, swift_key
 from swiftsage.config.run import RunConfig
 from swiftsage.hashing import config_hash
 
+pytestmark = COMPOSES_EVERY_OPTION  # every experiment's sweep, composed as run.py would
 IDENTITIES = GOLDEN / "identities.json"
 UPDATE = os.environ.get("SWIFTSAGE_UPDATE_GOLDEN") == "1"
 # fixed roots, so that no SWIFTSAGE_ARTIFACTS / SWIFTSAGE_OUTPUTS of the machine leaks in

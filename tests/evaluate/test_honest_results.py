@@ -12,6 +12,7 @@ from hydra import compose, initialize_config_dir
 from omegaconf import OmegaConf
 
 from helpers.paths import CONF, ROOT
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.evaluate.play.evaluation import protocol_card
 from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog
 from swiftsage.evaluate.results.report import distinguishing_labels, render_report
@@ -73,6 +74,7 @@ def test_a_sweep_over_categories_is_not_drawn_as_a_line():
     assert ordered_axis([_point("data.k", k) for k in ("1", "5", "10")]) == [1.0, 5.0, 10.0]
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("protocol", sorted(p.stem for p in (CONF / "eval").glob("*.yaml")))
 def test_a_protocol_card_mentions_only_its_own_tasks(compose_run, protocol):
     run = compose_run(f"eval={protocol}")

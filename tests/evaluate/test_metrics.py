@@ -9,7 +9,7 @@ import pytest
 from hydra.errors import ConfigCompositionException
 from omegaconf import OmegaConf
 
-from helpers.paths import DATA
+from helpers.paths import FIXTURES
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.env import open_pool
@@ -32,7 +32,7 @@ from swiftsage.evaluate.results.sweep import RUN_POINTER, write_summary
 from swiftsage.evaluate.results.tables import Scoring, results_csv, results_markdown, summarize
 from swiftsage.tasks import TASKS
 
-ETO = DATA / "eto_sciworld.json"
+ETO = FIXTURES / "eto_sciworld.json"
 
 
 def _record(task, variation, scores, agent="x"):

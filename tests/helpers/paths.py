@@ -7,6 +7,6 @@ from pathlib import Path
 TESTS = Path(__file__).resolve().parents[1]
 ROOT = TESTS.parent
 CONF = ROOT / "conf"
-DATA = TESTS / "data"
+FIXTURES = TESTS / "fixtures"  # recorded trajectories and simulator states
 GOLDEN = TESTS / "golden"
-TRAJECTORIES = DATA / "trajectories"
+TRAJECTORIES = FIXTURES / "trajectories"  # train/2-1.jsonl: a tiny oracle store

@@ -5,11 +5,11 @@ from __future__ import annotations
 import json
 from dataclasses import replace
 
-from helpers.paths import DATA
+from helpers.paths import FIXTURES
 from swiftsage.env.records import StepRecord
 from swiftsage.sage import SageState
 
-DEMO_STORE = DATA / "trajectories"  # holds train/2-1.jsonl only
+DEMO_STORE = FIXTURES / "trajectories"  # holds train/2-1.jsonl only
 PLAN_TEXT = (
     "A1: The thermometer (kitchen, now in the inventory) and unknown substance B "
     "(bathroom).\n"
@@ -23,7 +23,7 @@ PLAN_TEXT = (
 
 def episode_state() -> SageState:
     """Task 2-1 after 8 actions (three rooms, a focus, two failed actions)."""
-    data = json.loads((DATA / "sage_episode.json").read_text())
+    data = json.loads((FIXTURES / "sage_episode.json").read_text())
     return SageState(
         data["task_id"],
         data["task_description"],

@@ -1,8 +1,9 @@
 """The two test tiers and the fast tier's guard.
 
 A test is in the integration tier when it is marked ``integration`` (it starts a JVM,
-trains a model or starts another Python process) or uses one of ``INTEGRATION_FIXTURES``
-(they start a simulator or train a model); every other test is in the fast tier. The
+trains a model, starts another Python process, or composes every option of a config
+group: ``COMPOSES_EVERY_OPTION``) or uses one of ``INTEGRATION_FIXTURES`` (they start a
+simulator or train a model); every other test is in the fast tier. The
 guard fails a fast-tier test that launches ``java`` or a Python interpreter, or starts a
 multiprocessing worker (where a JVM would start out of its sight).
 """
@@ -19,6 +20,9 @@ from pathlib import Path
 import pytest
 
 INTEGRATION = "integration"
+# a Hydra composition costs ~0.35 s of CPU: a test that composes every shipped option of
+# a group (or every documented command) runs with the integration tier
+COMPOSES_EVERY_OPTION = pytest.mark.integration
 INTEGRATION_FIXTURES = frozenset({"session", "prepared_tiny", "trained_tiny_swift", "tiny_stack"})
 
 

@@ -11,6 +11,7 @@ from omegaconf import OmegaConf
 
 from helpers.llm_server import Reply
 from helpers.paths import CONF
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.errors import ConfigError
 from swiftsage.llm import LLM, MissingCredentials, ResponseCache, redact_secrets
 
@@ -24,6 +25,7 @@ def test_the_issue_options_exist():
     assert set(OPTIONS) >= {"gpt4", "gpt35", "gpt4o", "claude", "ollama", "vllm", "smollm2_local"}
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", OPTIONS)
 def test_every_llm_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"llm={option}", "paths.artifacts=/tmp/a")
@@ -47,6 +49,7 @@ def test_llm_typos_fail_at_composition(compose_cfg, override):
         compose_cfg(override)
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", sorted(KEYED))
 def test_a_missing_key_fails_early_naming_the_variable(compose_run, monkeypatch, option):
     monkeypatch.delenv(KEYED[option], raising=False)

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 
 from helpers.doc_lines import README, ROOT, commands, compose_line, split_line
+from helpers.tiers import COMPOSES_EVERY_OPTION
 
 RUN_COMMANDS = commands("run")
 MAKE_COMMANDS = commands("make")
@@ -28,6 +29,7 @@ def test_the_docs_show_commands_and_ci_runs_the_readme_test_command():
     assert "make test" in (ROOT / ".ci" / "run").read_text().splitlines()
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize(("page", "line"), RUN_COMMANDS, ids=[c[14:60] for _, c in RUN_COMMANDS])
 def test_every_run_command_composes(page, line, compose_cfg):
     try:

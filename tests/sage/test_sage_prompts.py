@@ -12,6 +12,7 @@ from hydra.errors import ConfigCompositionException
 from helpers.golden import SAGE_PROMPTS, as_text, check_golden
 from helpers.paths import GOLDEN
 from helpers.sage_fixtures import DEMO_STORE, PLAN_TEXT, episode_state
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.data.trajectories import Trajectory
 from swiftsage.errors import ConfigError
 from swiftsage.sage import ActionTable, DemoBank, SagePrompts, build_memory, parse_look
@@ -143,6 +144,7 @@ def test_template_mistakes_are_config_errors(prompt):
         SagePrompts(unknown).plan(memory)
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", SAGE_PROMPTS)
 def test_every_prompt_option_composes(compose_cfg, option):
     cfg = compose_cfg(f"prompt={option}")

@@ -7,6 +7,7 @@ from hydra.utils import instantiate
 from lightning import Trainer
 
 from helpers.paths import CONF
+from helpers.tiers import COMPOSES_EVERY_OPTION
 from recipes.train import train_run
 from swiftsage.errors import ConfigError
 from swiftsage.llm.credentials import REDACTED, redact_secrets
@@ -31,6 +32,7 @@ def test_the_groups_offer_the_documented_options():
     assert options("logger") == ["csv", "none", "wandb"]
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("model"))
 def test_every_model_option_composes_and_builds_its_backbone(compose_cfg, option):
     cfg = compose_cfg("recipe=train", f"model={option}")
@@ -42,6 +44,7 @@ def test_every_model_option_composes_and_builds_its_backbone(compose_cfg, option
     assert cfg.model.train.effective_batch_size % cfg.model.train.batch_size == 0
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("trainer"))
 def test_every_trainer_option_composes_to_a_lightning_trainer(compose_cfg, option):
     cfg = compose_cfg("recipe=train", f"trainer={option}")
@@ -52,6 +55,7 @@ def test_every_trainer_option_composes_to_a_lightning_trainer(compose_cfg, optio
         assert isinstance(trainer, Trainer) and trainer.max_steps == 500
 
 
+@COMPOSES_EVERY_OPTION
 @pytest.mark.parametrize("option", options("logger"))
 def test_every_logger_option_composes(compose_run, option, tmp_path):
     overrides = ["recipe=train", f"logger={option}"]
