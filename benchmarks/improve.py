@@ -1,12 +1,15 @@
 """The improvement loop offline: does Swift need Sage less after each round?
 
     python benchmarks/improve.py [--rounds 3] [--llm gold_expert] [--variations 4]
-                                 [--steps 40] [--train-steps 30] [EXTRA_OVERRIDE …]
+                                 [--dev 4] [--steps 40] [--train-steps 40]
+                                 [--harvested-weight 2] [EXTRA_OVERRIDE …]
 
-Runs ``recipe=improve`` on the tiny stack (data=tiny, the t5_tiny Swift trained on the
-CPU by the recipes, reused once made under ``artifacts/``): ``--rounds`` rounds of
-SwiftSage playing ``--variations`` train variations per task, harvesting, fine-tuning for
-``--train-steps`` optimizer steps and evaluating on the prepared dev variations. Sage's
+Runs ``recipe=improve`` on the tiny stack (data=tiny with ``--dev`` dev variations per
+task, the t5_tiny Swift trained on the CPU by the recipes for 100 steps, reused once made
+under ``artifacts/``): ``--rounds`` rounds of SwiftSage playing ``--variations`` train
+variations per task (data=tiny prepares 4), harvesting, fine-tuning for ``--train-steps``
+optimizer steps on the oracle data with each harvested example ``--harvested-weight``
+times, and evaluating on the prepared dev variations. Sage's
 LLM is ``--llm``: the gold-path expert by default (``llm=gold_expert``, the imitation
 loop's expert, not a model), or e.g. ``smollm2_local`` (a real 135M LLM, slow on a CPU).
 
@@ -31,15 +34,24 @@ def main() -> None:
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--llm", default="gold_expert")
     parser.add_argument("--variations", type=int, default=4, help="train variations per task")
+    parser.add_argument("--dev", type=int, default=4, help="prepared dev variations per task")
     parser.add_argument("--steps", type=int, default=40, help="episode step limit")
-    parser.add_argument("--train-steps", type=int, default=30, help="fine-tune steps per round")
+    parser.add_argument("--train-steps", type=int, default=40, help="fine-tune steps per round")
+    parser.add_argument(
+        "--harvested-weight",
+        type=float,
+        default=2.0,
+        help="times each harvested example enters a round's training split",
+    )
     parser.add_argument("overrides", nargs="*", help="more run.py overrides")
     args = parser.parse_args()
     out = Path(tempfile.mkdtemp(prefix="improve-bench-"))
     cfg = compose_config(
         *TINY, "recipe=improve", f"llm={args.llm}", f"improve.rounds={args.rounds}",
         f"improve.play.variations_per_task={args.variations}", f"eval.step_limit={args.steps}",
-        f"improve.max_steps={args.train_steps}", "explorer.enabled=false", *args.overrides,
+        f"improve.max_steps={args.train_steps}", f"data.splits.dev={args.dev}",
+        f"improve.mix.harvested={args.harvested_weight}", "explorer.enabled=false",
+        *args.overrides,
     )  # fmt: skip
     start = time.perf_counter()
     rows = improve(cfg, out)

@@ -4,14 +4,22 @@ harvest's contexts (those Swift saw), the mixed dataset, the report, and (slow) 
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
 from datasets import load_from_disk
+from lightning import Callback
 
 from llm_server import Reply
 from recipes.evaluate import evaluate
-from recipes.improve import improve, improve_settings, prepared_episodes, with_protocol
+from recipes.improve import (
+    PRETRAINED,
+    improve,
+    improve_settings,
+    prepared_episodes,
+    with_protocol,
+)
 from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.env import open_pool
@@ -19,13 +27,14 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import run_records
 from swiftsage.evaluate.session import eval_settings
 from swiftsage.improve.config import HarvestConfig, MixConfig
-from swiftsage.improve.expert import GoldPathExpert, expert_path
+from swiftsage.improve.expert import NEXT_ACTION, GoldPathExpert, expert_path
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
 from swiftsage.improve.mixing import mix_dataset, oracle_pairs
 from swiftsage.improve.report import RoundRow, improve_markdown
 from swiftsage.sage.memory import SageState
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.policy import SwiftPolicy
+from swiftsage.swift.training import train_swift
 
 
 def test_a_test_split_is_played_only_when_asked_for(compose_cfg):
@@ -64,6 +73,36 @@ def test_the_expert_grounds_the_gold_paths_next_actions_through_litellm(
     assert grounding.actions == path[done : done + 5]
     assert llm_server.count == 2  # plan and ground, no re-prompt
     assert f"variation {trajectory.variation}" in plan.text
+
+
+def test_the_expert_answers_from_the_room_and_start_the_episode_has(compose_run, prepared_tiny):
+    """Sage's real plan prompts: a gold action taken in another room than the current one
+    comes after a teleport there, and a variation is told apart by its start room."""
+    run = compose_run("data=tiny", "llm=gold_expert", f"paths.artifacts={prepared_tiny}")
+    sage = run.parts().sage
+    expert = GoldPathExpert(run.trajectories)
+    trajectories = list(TrajectoryStore(run.trajectories))
+    trajectory, cut = next(
+        (t, i)
+        for t in trajectories
+        for i, s in enumerate(t.steps)
+        if s.action.startswith("focus on") and s.room != t.steps[0].room
+    )
+    gold = trajectory.steps[cut]
+
+    def next_actions(state: SageState) -> list[str]:
+        prompt = sage.plan_messages(state)[-1]["content"]
+        return NEXT_ACTION.findall(expert.answer([{"role": "user", "content": prompt}]))
+
+    state = SageState.before_step(trajectory, cut)
+    assert next_actions(state)[0] == gold.action  # in the gold room: the gold action
+    back_at_start = replace(state, look=trajectory.steps[0].look)
+    assert next_actions(back_at_start)[:2] == [f"teleport to {gold.room}", gold.action]
+    # before any action, the variation that starts where the episode does answers
+    starts = {(t.task_id, t.variation): t.steps[0].room for t in trajectories}
+    for t in trajectories:
+        found = expert.lookup(t.task_description, [], start_room=t.steps[0].room)
+        assert found is not None and starts[t.task_id, found.variation] == t.steps[0].room
 
 
 def test_harvested_contexts_are_those_swift_saw(compose_cfg, tiny_stack, llm_server, tmp_path):
@@ -125,6 +164,28 @@ def test_the_mixed_dataset_weights_sources_and_keeps_provenance(prepared_tiny, c
     lines = (mixed.path / "harvest.jsonl").read_text().splitlines()
     assert [json.loads(line) for line in lines] == harvested
     assert mix_dataset(prepared_tiny, run.dataset, harvested, MixConfig(1.0, 2.5, 0)) == mixed
+
+
+class TrainingModes(Callback):
+    """Whether the network was in training mode at each training batch."""
+
+    def __init__(self) -> None:
+        self.training: list[bool] = []
+
+    def on_train_batch_start(self, trainer, pl_module, batch, batch_idx) -> None:
+        self.training.append(pl_module.model.training)
+
+
+def test_a_round_fine_tunes_the_checkpoint_in_training_mode(compose_run, tiny_stack, tmp_path):
+    """A round's Swift is loaded with from_pretrained (eval mode); its fine-tune must still
+    train with dropout on."""
+    run = compose_run(*tiny_stack, "logger=none")
+    model = replace(run.model, backbone={"_target_": PRETRAINED, "name_or_path": str(run.swift)})
+    modes = TrainingModes()
+    train_swift(model, run.data, run.dataset, tmp_path / "swift", tmp_path / "train",
+                trainer={**run.trainer, "max_steps": 1}, logger=run.logger, config={},
+                callbacks=[modes])  # fmt: skip
+    assert modes.training and all(modes.training)
 
 
 @pytest.mark.slow

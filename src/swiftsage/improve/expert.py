@@ -2,16 +2,18 @@
 
 It is the expert of an imitation loop, not a model. Given Sage's plan prompt it finds the
 episode's task variation among the prepared gold trajectories (the prompt's task
-description, then the action history matched against each candidate's gold path; the
-variations that share a description are told apart by how many of their looks' words the
-prompt uses), works out how far along the gold path the episode is, and answers with the
-gold path's next actions. Given the grounding prompt, it writes those actions (carried in
-its own plan text) as ``Action i:`` lines. So the offline loop can show Swift learning
-what an expert Sage does, with no LLM and no network. It reads the ``sage_paper`` prompt
-layout (``Task:`` line, numbered ``[location: …]`` history lines); the gold paths are
-those of ``recipe=prepare`` (no simplifications), so it assumes the evaluation's ``easy``
-setting (open doors, teleports): door actions and ``look around`` are skipped, and a walk
-through several rooms becomes one teleport.
+description; then the start room, the action history matched against each candidate's
+gold path, and how many of its looks' words the prompt uses, in that order), works out how
+far along the gold path the episode is, and answers with the gold path's next actions,
+from where the episode is: when the next gold action was taken in another room than the
+prompt's current one, the answer teleports there first (DAgger's expert acts in the
+learner's states). Given the grounding prompt, it writes those actions (carried in its own
+plan text) as ``Action i:`` lines. So the offline loop can show Swift learning what an
+expert Sage does, with no LLM and no network. It reads the ``sage_paper`` prompt layout
+(``Task:`` line, numbered ``[location: …]`` history lines, ``Current location:``); the
+gold paths are those of ``recipe=prepare`` (no simplifications), so it assumes the
+evaluation's ``easy`` setting (open doors, teleports): door actions and ``look around``
+are skipped, and a walk through several rooms becomes one teleport.
 """
 
 from __future__ import annotations
@@ -28,7 +30,9 @@ PLAN_MARK = "Answer these five questions"
 GROUND_MARK = "Your analysis so far"
 _TASK = re.compile(r"^Task: (.+)$", re.MULTILINE)
 _HISTORY = re.compile(r"^\s*\d+\. (.+?) \[location: [^\]]*\] --> ", re.MULTILINE)
-_NEXT = re.compile(r"^\s*next: (.+)$", re.MULTILINE)
+NEXT_ACTION = re.compile(r"^\s*next: (.+)$", re.MULTILINE)
+_FIRST_ROOM = re.compile(r"^\s*1\. .+? \[location: ([^\]]*)\] --> ", re.MULTILINE)
+_ROOM = re.compile(r"^Current location: (.+)$", re.MULTILINE)
 SKIPPED_PREFIXES = ("look around", "open door", "close door")
 
 
@@ -38,19 +42,34 @@ def normalise(action: str) -> str:
     return "teleport to " + action[len("go to ") :] if action.startswith("go to ") else action
 
 
-def expert_path(trajectory: Trajectory) -> list[str]:
-    """The gold actions an easy-setting episode needs: no door or look actions, and a
-    walk through several rooms as one teleport to the last."""
-    path: list[str] = []
+def expert_steps(trajectory: Trajectory) -> list[tuple[str, str]]:
+    """The gold actions an easy-setting episode needs, each with the room it is taken in:
+    no door or look actions, and a walk through several rooms as one teleport to the last."""
+    path: list[tuple[str, str]] = []
     for step in trajectory.steps:
         action = normalise(step.action)
         if action.startswith(SKIPPED_PREFIXES):
             continue
-        if path and action.startswith("teleport to ") and path[-1].startswith("teleport to "):
-            path[-1] = action
+        if path and action.startswith("teleport to ") and path[-1][0].startswith("teleport to "):
+            path[-1] = (action, path[-1][1])
         else:
-            path.append(action)
+            path.append((action, step.room))
     return path
+
+
+def expert_path(trajectory: Trajectory) -> list[str]:
+    """The actions of :func:`expert_steps`."""
+    return [action for action, _ in expert_steps(trajectory)]
+
+
+def from_room(upcoming: Sequence[tuple[str, str]], room: str) -> list[str]:
+    """The upcoming gold actions as taken from ``room``: a teleport to the room of the
+    first one first, when it is not a move and was taken elsewhere."""
+    actions = [action for action, _ in upcoming]
+    gold_room = upcoming[0][1] if upcoming else ""
+    if room and gold_room and gold_room != room and not actions[0].startswith("teleport to "):
+        return [f"teleport to {gold_room}", *actions]
+    return actions
 
 
 def words(text: str) -> frozenset[str]:
@@ -75,8 +94,24 @@ def progress(path: Sequence[str], history: Iterable[str]) -> int:
 
 
 @dataclass(frozen=True)
+class Candidate:
+    """One prepared variation of a task: where it starts, its gold steps, its looks' words."""
+
+    variation: int
+    start_room: str
+    steps: list[tuple[str, str]]  # (action, room it is taken in), as expert_steps gives
+    looks: frozenset[str]
+
+
+def candidate(trajectory: Trajectory) -> Candidate:
+    looks = words(" ".join(step.look for step in trajectory.steps))
+    return Candidate(trajectory.variation, trajectory.steps[0].room, expert_steps(trajectory),
+                     looks)  # fmt: skip
+
+
+@dataclass(frozen=True)
 class GoldLookup:
-    """The next gold actions for a prompt's task and history."""
+    """The next gold actions for a prompt's task, history and current room."""
 
     variation: int
     position: int
@@ -91,7 +126,7 @@ class GoldPathExpert:
     def __init__(self, trajectories: str | Path, actions_per_plan: int = 5) -> None:
         self.root = Path(trajectories)
         self.actions_per_plan = actions_per_plan
-        self._paths: dict[str, list[tuple[int, list[str], frozenset[str]]]] | None = None
+        self._paths: dict[str, list[Candidate]] | None = None
 
     def _stores(self) -> list[Path]:
         if any(any(self.root.glob(f"{split}/*.jsonl")) for split in SPLITS):
@@ -99,44 +134,43 @@ class GoldPathExpert:
         return sorted(p for p in self.root.iterdir() if p.is_dir()) if self.root.is_dir() else []
 
     @property
-    def paths(self) -> dict[str, list[tuple[int, list[str], frozenset[str]]]]:
-        """Each task description's ``(variation, expert path, words of its looks)``
-        (solved replays only)."""
+    def paths(self) -> dict[str, list[Candidate]]:
+        """Each task description's candidate variations (solved replays only)."""
         if self._paths is None:
-            found: dict[str, dict[tuple[str, int], tuple[list[str], frozenset[str]]]] = {}
+            found: dict[str, dict[tuple[str, int], Candidate]] = {}
             for store in self._stores():
                 for trajectory in TrajectoryStore(store):
-                    if trajectory.status == "success":
+                    if trajectory.status == "success" and trajectory.steps:
                         by_key = found.setdefault(trajectory.task_description.strip(), {})
                         key = (trajectory.task_id, trajectory.variation)
-                        looks = words(" ".join(step.look for step in trajectory.steps))
-                        by_key.setdefault(key, (expert_path(trajectory), looks))
-            self._paths = {
-                task: [(v, path, looks) for (_, v), (path, looks) in sorted(paths.items())]
-                for task, paths in found.items()
-            }
+                        by_key.setdefault(key, candidate(trajectory))
+            self._paths = {task: [c for _, c in sorted(by_key.items())]
+                           for task, by_key in found.items()}  # fmt: skip
         return self._paths
 
-    def lookup(self, task: str, history: Sequence[str], prompt: str = "") -> GoldLookup | None:
-        """The candidate whose gold path the history follows furthest (then: whose world
-        the prompt describes best), and its next actions."""
+    def lookup(self, task: str, history: Sequence[str], prompt: str = "", *,
+               start_room: str = "", room: str = "") -> GoldLookup | None:  # fmt: skip
+        """The candidate that starts in ``start_room`` (when known), whose gold path the
+        history follows furthest (then: whose world the prompt describes best), and its
+        next actions as taken from ``room`` (when known)."""
         candidates = self.paths.get(task.strip(), [])
         if not candidates:
             return None
         text = words(prompt)
-        scored = [(progress(path, history), overlap(text, looks), -v, path)
-                  for v, path, looks in candidates]  # fmt: skip
-        position, _, negative, path = max(scored, key=lambda c: c[:3])
-        variation = -negative
-        upcoming = path[position : position + self.actions_per_plan]
-        return GoldLookup(variation, position, len(path), tuple(upcoming))
+        scored = [(bool(start_room) and c.start_room == start_room,
+                   progress([a for a, _ in c.steps], history), overlap(text, c.looks),
+                   -c.variation, c) for c in candidates]  # fmt: skip
+        _, position, _, _, best = max(scored, key=lambda s: s[:4])
+        upcoming = best.steps[position : position + self.actions_per_plan]
+        planned = from_room(upcoming, room)[: self.actions_per_plan]
+        return GoldLookup(best.variation, position, len(best.steps), tuple(planned))
 
     def answer(self, messages: Sequence[dict]) -> str:
         """The reply to a plan prompt, or to a grounding prompt (and its re-prompt)."""
         texts = [str(m.get("content") or "") for m in messages if m.get("role") == "user"]
         ground = next((t for t in texts if GROUND_MARK in t), None)
         if ground is not None:
-            actions = _NEXT.findall(ground.split(GROUND_MARK, 1)[1])
+            actions = NEXT_ACTION.findall(ground.split(GROUND_MARK, 1)[1])
             if not actions:
                 return "(the expert knows no gold action for this state)"
             return "\n".join(f"Action {i}: {a}" for i, a in enumerate(actions, start=1))
@@ -145,7 +179,15 @@ class GoldPathExpert:
 
     def plan(self, prompt: str) -> str:
         task = _TASK.search(prompt)
-        found = self.lookup(task.group(1), _HISTORY.findall(prompt), prompt) if task else None
+        found = None
+        if task:
+            history = _HISTORY.findall(prompt)
+            room = _ROOM.search(prompt)
+            first = _FIRST_ROOM.search(prompt)
+            current = room.group(1).strip() if room else ""
+            # the room line 1 was taken in; with no action yet, the room the episode is in
+            start = first.group(1).strip() if first else ("" if history else current)
+            found = self.lookup(task.group(1), history, prompt, start_room=start, room=current)
         if found is None:
             return ("A1: (gold-path expert) no prepared gold path matches this task.\n"
                     "A2: unknown.\nA3: unknown.\nA4: no next action known.\nA5: none.")  # fmt: skip
@@ -154,7 +196,8 @@ class GoldPathExpert:
             f"{found.length} actions in the easy setting.",
             f"A2: {found.length - found.position} gold actions remain.",
             "A3: follow the gold path.",
-            f"A4: the gold path's next actions, from its action {found.position + 1}:",
+            f"A4: the gold path's next actions, from its action {found.position + 1}, taken "
+            "from the current location:",
             *(f"next: {action}" for action in found.actions),
             "A5: none.",
         ]

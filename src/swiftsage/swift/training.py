@@ -141,6 +141,9 @@ def _build(
     """The LightningModule around the configured network, its tokenizer and the data."""
     train = model_cfg.train
     model, tokenizer = instantiate(model_cfg.backbone).load(data_dir)
+    # from_pretrained returns the network in eval mode and Lightning keeps the modes it
+    # finds, so a loaded checkpoint would be fine-tuned with its dropout off
+    model.train()
     datamodule = SwiftDataModule(
         data_dir,
         tokenizer,
