@@ -27,7 +27,7 @@ from swiftsage.errors import ConfigError
 from swiftsage.evaluate.records import run_records
 from swiftsage.evaluate.session import eval_settings
 from swiftsage.improve.config import HarvestConfig, MixConfig
-from swiftsage.improve.expert import NEXT_ACTION, GoldPathExpert, expert_path
+from swiftsage.improve.expert import NEXT_ACTION, GoldPathExpert, expert_path, progress
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
 from swiftsage.improve.mixing import mix_dataset, oracle_pairs
 from swiftsage.improve.report import RoundRow, improve_markdown
@@ -73,6 +73,13 @@ def test_the_expert_grounds_the_gold_paths_next_actions_through_litellm(
     assert grounding.actions == path[done : done + 5]
     assert llm_server.count == 2  # plan and ground, no re-prompt
     assert f"variation {trajectory.variation}" in plan.text
+
+
+def test_the_experts_progress_skips_moves_only():
+    path = ["teleport to outside", "focus on baby elephant", "wait1"]
+    assert progress(path, ["go to hallway", "go to outside", "wait1"]) == 1  # not past the focus
+    assert progress(path, ["focus on baby elephant"]) == 2  # a skipped move is no missing step
+    assert progress(path, ["teleport to outside", "focus on baby elephant", "wait1"]) == 3
 
 
 def test_the_expert_answers_from_the_room_and_start_the_episode_has(compose_run, prepared_tiny):

@@ -82,14 +82,19 @@ def overlap(prompt: frozenset[str], seen: frozenset[str]) -> float:
 
 
 def progress(path: Sequence[str], history: Iterable[str]) -> int:
-    """How many gold actions the history has done: each executed action that appears later
-    on the path moves the position past its first such appearance."""
+    """How many gold actions the history has done, in order: an executed action that is the
+    next gold action moves past it; one that is a later gold action moves past that only
+    when every gold action it skips is a teleport (a move says where the episode is, not
+    what it has done: skipping a ``focus on`` because a later ``wait1`` was done would
+    leave the expert nothing to say)."""
     position = 0
     for action in history:
         try:
-            position = path.index(normalise(action), position) + 1
+            found = path.index(normalise(action), position)
         except ValueError:
             continue
+        if all(skipped.startswith("teleport to ") for skipped in path[position:found]):
+            position = found + 1
     return position
 
 
