@@ -278,7 +278,9 @@ class OriginalSwiftSage(SwiftSageLoop):
         return self.contexts.render(s.task, s.step + 1, entries, self.view.look,
                                     self.view.inventory, places)  # fmt: skip
 
-    def _swift_path(self, valid: Any, listed: list[str]) -> Generator[_Swift, Any, str | None]:
+    def _swift_path(
+        self, valid: Callable[[str], bool], listed: list[str]
+    ) -> Generator[_Swift, Any, str | None]:
         s, rules = self.state, self.rules
         beams = yield _Swift(self._swift_input())
         self._info["candidates_valid"] = [valid(b) for b in beams]
@@ -305,7 +307,7 @@ class OriginalSwiftSage(SwiftSageLoop):
             return None
         return action
 
-    def _call_sage(self, choice: Arbitration, beams: Sequence[str], valid: Any,
+    def _call_sage(self, choice: Arbitration, beams: Sequence[str], valid: Callable[[str], bool],
                    listed: list[str]) -> bool:  # fmt: skip
         """B10.1 / C8: install Sage's buffer (``True``), or pick the SBERT fallback."""
         s = self.state
@@ -334,7 +336,9 @@ class OriginalSwiftSage(SwiftSageLoop):
             return True
         return False
 
-    def _fallback(self, beams: Sequence[str], valid: Any, listed: list[str]) -> str | None:
+    def _fallback(
+        self, beams: Sequence[str], valid: Callable[[str], bool], listed: list[str]
+    ) -> str | None:
         """C8: the valid action most similar to the repaired first beam."""
         if not beams or not listed:
             return None
@@ -347,7 +351,7 @@ class OriginalSwiftSage(SwiftSageLoop):
 
     # -- the buffer (D) ------------------------------------------------------------------------
 
-    def _run_buffer(self, valid: Any, listed: list[str],
+    def _run_buffer(self, valid: Callable[[str], bool], listed: list[str],
                     room: str | None) -> Generator[_Send, Any, str | None]:  # fmt: skip
         """D1–D12: at most two entries; the action to take, or ``None`` (buffer spent)."""
         s, rules = self.state, self.rules
@@ -427,7 +431,7 @@ class OriginalSwiftSage(SwiftSageLoop):
         s.buffer = [a for i, a in enumerate(s.buffer) if i not in removed]
         s.guesses = [g for i, g in enumerate(s.guesses) if i not in removed]
 
-    def _reselect(self, action: str, guess: str | None, valid: Any,
+    def _reselect(self, action: str, guess: str | None, valid: Callable[[str], bool],
                   listed: list[str]) -> str | None:  # fmt: skip
         """D11: let the LLM choose among the same-verb valid actions (not for a focus)."""
         s, rules = self.state, self.rules

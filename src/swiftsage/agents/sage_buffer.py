@@ -19,7 +19,7 @@ from typing import Any
 from swiftsage.env.grounding import Validity, ground_go_to, validity_test
 from swiftsage.env.view import EnvView
 from swiftsage.sage.memory import SageState
-from swiftsage.sage.sage import Grounding, Plan
+from swiftsage.sage.sage import Grounding, Plan, Sage
 
 
 def ground_buffered(entry: str, view: EnvView) -> tuple[str, dict[str, str]]:
@@ -54,7 +54,7 @@ class SageBuffer:
 
     def __init__(
         self,
-        sage: Any,
+        sage: Sage,
         max_failures: int,
         signals_exception: Callable[[str], bool],
         validity: Validity = Validity.accepted,
