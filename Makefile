@@ -43,7 +43,7 @@ browser:  ## Debian's chromium + chromium-driver (/usr/bin/chromium) for the bro
 quickstart: $(STAMP)  ## install (no browser), then run the main job offline on CPU
 	$(PY) run.py +experiment=quickstart
 
-test: install  ## install, then run the default test suite, both tiers (10–16 min on 2 cores)
+test: install  ## install, then run the default test suite, both tiers (16–22 min on 2 cores)
 	$(PY) -m pytest -m "not slow" -q
 
 .PHONY: test-fast
