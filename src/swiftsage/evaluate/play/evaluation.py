@@ -182,7 +182,7 @@ def conclude_run(
     )
     oracle = records if agent.name == "oracle" else _oracle_records(job.runs, settings, wanted)
     notes = [*published_note(protocol), oracle_note(episodes, oracle), provenance_line(versions)]
-    limit = "per-task step limits" if protocol.step_limits else protocol.step_limit_for(agent)
+    limit = "per-task step limits" if protocol.step_limits else settings.step_limit
     table = results_markdown(results, step_limit=limit, paper_row=agent.paper_row,
                              card=protocol_card(protocol, episodes), notes=notes)  # fmt: skip
     _write(folder / "results.md", table)
