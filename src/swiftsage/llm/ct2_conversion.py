@@ -5,16 +5,25 @@ type, so a conversion is reused by every later run and redone only when one of t
 changes. The converter reads the network transformers dequantised from the GGUF (its
 ``quantization_config`` dropped first: CTranslate2 refuses a model that declares one) and
 the tokenizer, saved beside the weights with its chat template.
+
+The converter runs a full garbage collection after each layer. In a process that already
+holds many objects (transformers, litellm, Hydra, the simulators' gateways) each of those
+passes walks all of them: 14 of the converter's 16 s for SmolLM2-135M on two cores. The
+objects alive before the conversion are therefore frozen out of the collections while it
+runs (``gc.freeze``) and thawed after; the converted files are the same.
 """
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import json
 import logging
 import os
 import shutil
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -44,6 +53,16 @@ def conversion_folder(root: Path, gguf: Path, quantization: str) -> Path:
     return root / f"{gguf.stem}-{quantization}-{config_hash(source)}"
 
 
+@contextmanager
+def _older_objects_uncollected() -> Iterator[None]:
+    """Collections inside the block skip every object that was alive when it began."""
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def _converter(config_dir: Path, network: Any, tokenizer: Any) -> Any:
     """A ``TransformersConverter`` fed the already loaded network and tokenizer."""
     from ctranslate2.converters import TransformersConverter
@@ -65,16 +84,17 @@ def convert_gguf(folder: Path, file: str, quantization: str, root: Path) -> Path
         return target
     start = time.perf_counter()
     log.info("converting %s to CTranslate2 (%s, once) into %s", file, quantization, target)
-    tokenizer, network = read_gguf(folder, file)
-    context = int(getattr(network.config, "max_position_embeddings", 0) or 0)
-    del network.config.quantization_config  # the dequantised weights are plain fp32
     work = target.with_name(f"{target.name}.tmp-{os.getpid()}")
     shutil.rmtree(work, ignore_errors=True)
-    network.config.save_pretrained(work / "source")  # the converter reads the config here
-    _converter(work / "source", network, tokenizer).convert(
-        str(work / "model"), quantization=quantization
-    )
-    tokenizer.save_pretrained(work / "model")
+    with _older_objects_uncollected():
+        tokenizer, network = read_gguf(folder, file)
+        context = int(getattr(network.config, "max_position_embeddings", 0) or 0)
+        del network.config.quantization_config  # the dequantised weights are plain fp32
+        network.config.save_pretrained(work / "source")  # the converter reads it here
+        _converter(work / "source", network, tokenizer).convert(
+            str(work / "model"), quantization=quantization
+        )
+        tokenizer.save_pretrained(work / "model")
     meta = {"gguf": file, "quantization": quantization, "context_tokens": context or None}
     (work / "model" / META).write_text(json.dumps(meta, indent=1) + "\n")
     if (target / META).is_file():  # another process finished first: keep its folder
