@@ -11,4 +11,7 @@ eval:
   variations_per_task: 1
   step_limit: 10
 llm:
-  max_tokens: 128
+  # SmolLM2-135M writes until the limit (every answer of the quickstart hits it), so the
+  # limit sets the job's time: 64 tokens hold a plan's first sentences and 3-4 grounded
+  # actions, and halve the job's Sage time against 128 (docs/quickstart.md)
+  max_tokens: 64

@@ -12,11 +12,12 @@ import json
 import shutil
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any
-
-from transformers import PreTrainedModel, PreTrainedTokenizerBase
+from typing import TYPE_CHECKING, Any
 
 from swiftsage.errors import ConfigError, SwiftsageError
+
+if TYPE_CHECKING:  # transformers costs seconds to import: runs without Swift never do
+    from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
 META_FILE = "swiftsage.json"
 
