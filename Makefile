@@ -45,8 +45,10 @@ browser:  ## Debian's chromium + chromium-driver (/usr/bin/chromium) for the bro
 quickstart: $(STAMP)  ## install (no browser), then run the main job offline on CPU
 	$(PY) run.py +experiment=quickstart
 
-test: install  ## install, then run the default test suite, both tiers (16–22 min on 2 cores)
-	$(PY) -m pytest -m "not slow" -q
+# the default suite, both tiers, one worker per core: the integration tier's tests wait on
+# JVMs, subprocesses and servers, and the other worker fills those waits
+test: install  ## install, then run the default test suite, both tiers
+	$(PY) -m pytest -n auto --dist worksteal -m "not slow" -q
 
 .PHONY: test-fast
 test-fast: install  ## the fast tier only, one worker per core: no simulator, training or subprocesses (~1 min)
