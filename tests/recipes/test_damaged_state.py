@@ -104,13 +104,16 @@ def _default_ctrl_c() -> None:
 def test_ctrl_c_keeps_the_episodes_and_says_how_to_resume(tmp_path):
     """A real run in its own process group, interrupted as a terminal's Ctrl-C does.
 
-    The run starts with Python's Ctrl-C handler, as from a terminal: a test process started
-    in the background by a non-interactive shell ignores SIGINT, and its children inherit
-    that (Python then installs no handler, and the run would play on)."""
+    The oracle's gold paths of 10-1 are ~130 steps long: when the first of ten episodes is
+    recorded, several episodes' worth of play is left (a random agent's episodes can end
+    within a few steps, all of them before the interrupt arrives). The run starts with
+    Python's Ctrl-C handler, as from a terminal: a test process started in the background
+    by a non-interactive shell ignores SIGINT, and its children inherit that (Python then
+    installs no handler, and the run would play on)."""
     outputs = tmp_path / "outputs"
     command = [
-        sys.executable, "run.py", "recipe=evaluate", "agent=random", "eval=smoke",
-        "eval.tasks=[4-2]", "eval.variations_per_task=10",
+        sys.executable, "run.py", "recipe=evaluate", "agent=oracle", "eval=smoke",
+        "eval.tasks=[10-1]", "eval.variations_per_task=10", "eval.step_limit=200",
         "logger=none", "progress=false", f"paths.outputs={outputs}",
         f"paths.artifacts={tmp_path / 'artifacts'}", "explorer.enabled=false",
     ]  # fmt: skip
@@ -122,7 +125,7 @@ def test_ctrl_c_keeps_the_episodes_and_says_how_to_resume(tmp_path):
                                 preexec_fn=_default_ctrl_c)  # fmt: skip
     try:
         deadline = time.monotonic() + 300
-        while not any(read_lines(p) for p in outputs.glob("runs/random/*/episodes.jsonl")):
+        while not any(read_lines(p) for p in outputs.glob("runs/oracle/*/episodes.jsonl")):
             assert proc.poll() is None, stderr.read_text()[-3000:]
             assert time.monotonic() < deadline, "no episode recorded in 300 s"
             time.sleep(0.2)
@@ -131,7 +134,7 @@ def test_ctrl_c_keeps_the_episodes_and_says_how_to_resume(tmp_path):
     finally:
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
-    (records,) = outputs.glob("runs/random/*/episodes.jsonl")
+    (records,) = outputs.glob("runs/oracle/*/episodes.jsonl")
     kept = sum(1 for r in read_lines(records) if r["status"] == "finished")
     last = stderr.read_text().strip().splitlines()[-1]
     assert last == f"interrupted: {kept} episodes kept; rerun the same command to resume"
