@@ -61,6 +61,9 @@ def main() -> None:
     ci = first.score - (first.score_low if first.score_low is not None else first.score)
     checks = {
         "Sage's share of actions falls": last.sage_share < first.sage_share,
+        "Sage's share of actions for need (not critical hand-overs) falls": (
+            last.sage_need_share < first.sage_need_share
+        ),
         "LLM calls per episode fall": last.llm_calls < first.llm_calls,
         "dev score falls by no more than its CI": last.score >= first.score - ci,
     }

@@ -10,16 +10,19 @@ from omegaconf import DictConfig
 
 from swiftsage.config.run import RunConfig
 from swiftsage.plan import Stage, begin
+from swiftsage.swift.artifact import TrainResult, reuse_trained
 
 if TYPE_CHECKING:
     from lightning import Callback
 
-    from swiftsage.swift.training import TrainResult
-
 
 def train_run(run: RunConfig, output_dir: Path, *, resume: bool = False,
               callbacks: Sequence[Callback] = ()) -> TrainResult:  # fmt: skip
-    """Train (or reuse) the Swift that ``run`` describes, on its prepared dataset."""
+    """Train (or reuse) the Swift that ``run`` describes, on its prepared dataset; a reuse
+    imports neither torch nor Lightning."""
+    reused = reuse_trained(run.swift, force=run.force)
+    if reused is not None:
+        return reused
     from swiftsage.swift.training import train_swift
 
     return train_swift(

@@ -7,7 +7,7 @@ defaults:
   - _self_
 
 name: gold_expert
-model: gold_expert/gold-path-v2   # v2 answers from the current room; v1 cached answers are not reused
+model: gold_expert/gold-path-v3   # v3 writes qualified pours as POUR(a, b); earlier cached answers are not reused
 max_tokens: 256
 custom_provider:
   _target_: swiftsage.improve.expert_llm.GoldPathExpertLLM

@@ -24,13 +24,23 @@ from swiftsage.config.run import RunConfig
 from swiftsage.data.trajectories import TrajectoryStore
 from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
-from swiftsage.evaluate.play.records import run_records
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog, run_records
 from swiftsage.improve.config import HarvestConfig, MixConfig
-from swiftsage.improve.expert import NEXT_ACTION, GoldPathExpert, expert_path, progress
+from swiftsage.improve.expert import (
+    GROUND_MARK,
+    NEXT_ACTION,
+    GoldPathExpert,
+    expert_path,
+    grounding_line,
+    pour_objects,
+    progress,
+)
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
 from swiftsage.improve.mixing import mix_dataset, oracle_pairs
-from swiftsage.improve.report import RoundRow, improve_markdown
+from swiftsage.improve.report import RoundRow, episode_costs, improve_markdown
+from swiftsage.sage.actions import ActionTable
 from swiftsage.sage.memory import SageState
+from swiftsage.sage.parser import parse_actions
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.policy import SwiftPolicy
 from swiftsage.swift.training import train_swift
@@ -79,6 +89,37 @@ def test_the_experts_progress_skips_moves_only():
     assert progress(path, ["go to hallway", "go to outside", "wait1"]) == 1  # not past the focus
     assert progress(path, ["focus on baby elephant"]) == 2  # a skipped move is no missing step
     assert progress(path, ["teleport to outside", "focus on baby elephant", "wait1"]) == 3
+
+
+def test_the_expert_writes_a_pour_between_qualified_objects_as_a_call(compose_run, tmp_path):
+    """6-2's gold pours name cups by where they stand; read as plain text, ``pour {0} in {1}``
+    splits at the last "in", so the expert writes ``POUR(a, b)`` at the split that names two
+    objects (the simulator accepts that pour in dev variation 19, the plain reading's not)."""
+    table = ActionTable(compose_run().prompt.action_types)
+
+    def sage_reads(line: str) -> list[str]:
+        return [a.action for a in parse_actions(f"Action 1: {line}", table).parsed]
+
+    gold = "pour cup containing red paint in art studio in cup containing nothing in table"
+    assert sage_reads(gold) == [
+        "pour cup containing red paint in art studio in cup containing nothing into table"
+    ]
+    assert sage_reads(grounding_line(gold)) == [
+        "pour cup containing red paint in art studio into cup containing nothing in table"
+    ]
+    # with two "in", a room stands in nothing: one split names two objects
+    two = "pour cup containing blue paint in art studio in jug"
+    assert pour_objects(two) == ("cup containing blue paint in art studio", "jug")
+    assert sage_reads(grounding_line(two)) == sage_reads(two)
+    assert grounding_line("pour red paint in bowl") == "pour red paint in bowl"
+    assert grounding_line("focus on cup containing orange paint in table") == (
+        "focus on cup containing orange paint in table"
+    )
+    # the grounding answer: one line per planned action
+    prompt = f"plan\n{GROUND_MARK}\nnext: {gold}\nnext: focus on orange paint"
+    answer = GoldPathExpert(tmp_path).answer([{"role": "user", "content": prompt}])
+    assert answer.splitlines() == [f"Action 1: {grounding_line(gold)}",
+                                   "Action 2: focus on orange paint"]  # fmt: skip
 
 
 def test_the_expert_answers_from_the_room_and_start_the_episode_has(compose_run, prepared_tiny):
@@ -212,14 +253,32 @@ def test_the_loop_runs_a_round_and_reuses_it(compose_cfg, tiny_stack, tmp_path):
     assert improve(cfg, tmp_path / "again") == rows
 
 
+def test_sages_share_for_need_leaves_out_the_critical_hand_overs():
+    """Each Sage action belongs to the call before it: a buffer the critical rule asked for
+    counts in Sage's share, not in its share for need."""
+
+    def step(module: str, reason: str | None = None) -> StepLog:
+        info = {"sage_call": True, "switch_reason": reason} if reason else {}
+        return StepLog("a", "a", "obs", 0, 0, module, info=info)
+
+    steps = (step("swift"), step("sage", "critical"), step("sage"), step("swift"),
+             step("sage", "stuck"), step("sage"))  # fmt: skip
+    record = EpisodeRecord("4-2", 0, "swiftsage", "h", "finished", 100, steps)
+    costs = episode_costs([record, replace(record, steps=steps[:3])])
+    assert costs["sage_share"] == pytest.approx(100 * 6 / 9)
+    assert costs["sage_need_share"] == pytest.approx(100 * 2 / 9)
+    assert (costs["sage_calls"], costs["critical_calls"]) == (1.5, 1.0)
+
+
 def test_the_report_writes_intervals_and_unpriced_costs():
     rows = [
-        RoundRow(0, "runs/a", 6, 40.0, 20.0, 60.0, 33.3, 0.0, 66.7, 70.0, 30.0, 2.0, 4.0,
-                 3000.0, 120.0, None, 0, 0),
-        RoundRow(1, "runs/b", 6, 45.0, 25.0, 65.0, 50.0, 16.7, 83.3, 90.0, 10.0, 0.5, 1.0,
-                 800.0, 30.0, 0.0123, 12, 24),
+        RoundRow(0, "runs/a", 6, 40.0, 20.0, 60.0, 33.3, 0.0, 66.7, 70.0, 30.0, 20.0, 2.0, 1.0,
+                 4.0, 3000.0, 120.0, None, 0, 0),
+        RoundRow(1, "runs/b", 6, 45.0, 25.0, 65.0, 50.0, 16.7, 83.3, 90.0, 10.0, 2.5, 0.5, 0.5,
+                 1.0, 800.0, 30.0, 0.0123, 12, 24),
     ]  # fmt: skip
     text = improve_markdown(rows, ["a note"])
-    assert "| 0 | 6 | 40.0 [20.0, 60.0] | 33.3 [0.0, 66.7] | 70.0 | 30.0 | 2.00 | 4.00 |" in text
+    row = "| 0 | 6 | 40.0 [20.0, 60.0] | 33.3 [0.0, 66.7] | 70.0 | 30.0 | 20.0 | 2.00 | 1.00 |"
+    assert row + " 4.00 |" in text
     assert "| — | 0 | 0 |" in text and "| 0.0123 | 12 | 24 |" in text
     assert "- round 1: `runs/b`" in text and text.rstrip().endswith("a note")

@@ -8,12 +8,14 @@ far along the gold path the episode is, and answers with the gold path's next ac
 from where the episode is: when the next gold action was taken in another room than the
 prompt's current one, the answer teleports there first (DAgger's expert acts in the
 learner's states). Given the grounding prompt, it writes those actions (carried in its own
-plan text) as ``Action i:`` lines. So the offline loop can show Swift learning what an
-expert Sage does, with no LLM and no network. It reads the ``sage_paper`` prompt layout
-(``Task:`` line, numbered ``[location: …]`` history lines, ``Current location:``); the
-gold paths are those of ``recipe=prepare`` (no simplifications), so it assumes the
-evaluation's ``easy`` setting (open doors, teleports): door actions and ``look around``
-are skipped, and a walk through several rooms becomes one teleport.
+plan text) as ``Action i:`` lines, a pour between two objects named by where they stand
+as a ``POUR(a, b)`` call (:func:`grounding_line`). So the offline loop can show Swift
+learning what an expert Sage does, with no LLM and no network. It reads the
+``sage_paper`` prompt layout (``Task:`` line, numbered ``[location: …]`` history lines,
+``Current location:``); the gold paths are those of ``recipe=prepare`` (no
+simplifications), so it assumes the evaluation's ``easy`` setting (open doors,
+teleports): door actions and ``look around`` are skipped, and a walk through several
+rooms becomes one teleport.
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ from pathlib import Path
 from swiftsage.data.selection import SPLITS
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
 from swiftsage.env import LOOK_AROUND
+from swiftsage.rules.world import ROOMS
 
 PLAN_MARK = "Answer these five questions"
 GROUND_MARK = "Your analysis so far"
@@ -35,6 +38,8 @@ NEXT_ACTION = re.compile(r"^\s*next: (.+)$", re.MULTILINE)
 _FIRST_ROOM = re.compile(r"^\s*1\. .+? \[location: ([^\]]*)\] --> ", re.MULTILINE)
 _ROOM = re.compile(r"^Current location: (.+)$", re.MULTILINE)
 SKIPPED_PREFIXES = (LOOK_AROUND, "open door", "close door")
+_POUR = "pour "
+_IN = " in "
 
 
 def normalise(action: str) -> str:
@@ -71,6 +76,36 @@ def from_room(upcoming: Sequence[tuple[str, str]], room: str) -> list[str]:
     if room and gold_room and gold_room != room and not actions[0].startswith("teleport to "):
         return [f"teleport to {gold_room}", *actions]
     return actions
+
+
+def _names_a_thing(name: str) -> bool:
+    """Whether ``name`` can be a ScienceWorld object's name: a thing, at most once qualified
+    by where it stands (``cup containing nothing in table``), and never a room."""
+    base, *where = name.split(_IN)
+    return len(where) <= 1 and base not in ROOMS
+
+
+def pour_objects(action: str) -> tuple[str, str] | None:
+    """The two objects of a ``pour a in b`` whose ``in`` is ambiguous (three or more), split
+    where both halves can name objects; where several splits can, the last ``in`` (the
+    reading of the plain phrase). ``None`` for any other action."""
+    if not action.startswith(_POUR):
+        return None
+    parts = action[len(_POUR) :].split(_IN)
+    if len(parts) < 3:
+        return None
+    splits = [(_IN.join(parts[:k]), _IN.join(parts[k:])) for k in range(1, len(parts))]
+    fitting = [pair for pair in splits if all(_names_a_thing(name) for name in pair)]
+    return fitting[0] if len(fitting) == 1 else splits[-1]
+
+
+def grounding_line(action: str) -> str:
+    """A gold action as the expert writes it for Sage's parser: as plain text, but a pour
+    whose objects are named by where they stand (``pour cup containing red paint in art
+    studio in cup containing nothing in table``) as ``POUR(a, b)``. A plain reading of
+    ``pour {0} in {1}`` cannot tell which ``in`` joins the two, and splits at the last."""
+    objects = pour_objects(action)
+    return action if objects is None else f"POUR({objects[0]}, {objects[1]})"
 
 
 def words(text: str) -> frozenset[str]:
@@ -179,7 +214,8 @@ class GoldPathExpert:
             actions = NEXT_ACTION.findall(ground.split(GROUND_MARK, 1)[1])
             if not actions:
                 return "(the expert knows no gold action for this state)"
-            return "\n".join(f"Action {i}: {a}" for i, a in enumerate(actions, start=1))
+            lines = (grounding_line(a) for a in actions)
+            return "\n".join(f"Action {i}: {line}" for i, line in enumerate(lines, start=1))
         prompt = next((t for t in texts if PLAN_MARK in t), texts[-1] if texts else "")
         return self.plan(prompt)
 

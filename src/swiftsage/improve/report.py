@@ -1,9 +1,11 @@
 """The loop's report: one row per round (``improve.md``), its curves (``improve.png``), W&B.
 
 Every figure is recomputed from the round's dev run records: score and success with
-their bootstrap intervals (the run's own results), the share of actions each module took,
-Sage calls, LLM calls, prompt and completion tokens and dollars per episode; beside them
-the examples the round harvested and the harvested examples its Swift trained on.
+their bootstrap intervals (the run's own results), the share of actions each module took
+(and Sage's share from calls made for a need: not the switch's critical hand-over),
+Sage calls (and the critical ones), LLM calls, prompt and completion tokens and dollars
+per episode; beside them the examples the round harvested and the harvested examples its
+Swift trained on.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
-from swiftsage.evaluate.play.records import EpisodeRecord
+from swiftsage.evaluate.play.records import EpisodeRecord, StepLog
 from swiftsage.evaluate.results.tables import Results
 
 
@@ -32,7 +34,9 @@ class RoundRow:
     success_high: float | None
     swift_share: float  # % of actions chosen by Swift
     sage_share: float  # % of actions from Sage's buffers
+    sage_need_share: float  # % of actions from buffers of Sage calls not made by `critical`
     sage_calls: float  # per episode
+    critical_calls: float  # per episode: Sage calls the switch's critical rule made
     llm_calls: float  # per episode
     prompt_tokens: float  # per episode
     completion_tokens: float  # per episode
@@ -41,17 +45,41 @@ class RoundRow:
     used: int  # harvested examples (with repeats) in this round's training split
 
 
+CRITICAL = "critical"  # the switch's reason for a hand-over Swift's skill cannot avoid
+
+
+def _call_reason(step: StepLog) -> str | None:
+    """Why the switch called Sage at ``step`` (``None``: no call there)."""
+    if not step.info.get("sage_call"):
+        return None
+    return str(step.info.get("switch_reason", step.info.get("reason")))
+
+
+def _needed_sage_steps(steps: Sequence[StepLog]) -> int:
+    """Sage's actions from buffers of calls made for a need (stuck, invalid, exception…):
+    each Sage step belongs to the last call before it."""
+    reason, count = None, 0
+    for step in steps:
+        reason = _call_reason(step) or reason
+        count += step.module == "sage" and reason != CRITICAL
+    return count
+
+
 def episode_costs(records: Sequence[EpisodeRecord]) -> dict[str, float]:
     """Per-episode means of the modules' actions and the LLM calls' counts and tokens."""
     n = max(len(records), 1)
     steps = [s for r in records for s in r.reported_steps]
     calls = [c for r in records for s in r.steps for c in s.llm_calls]
+    reasons = [_call_reason(s) for r in records for s in r.steps]
     actions = max(len(steps), 1)
+    needed = sum(_needed_sage_steps(r.reported_steps) for r in records)
     priced = [c["cost_usd"] for c in calls if c.get("cost_usd") is not None]
     return {
         "swift_share": 100 * sum(s.module == "swift" for s in steps) / actions,
         "sage_share": 100 * sum(s.module == "sage" for s in steps) / actions,
-        "sage_calls": sum(bool(s.info.get("sage_call")) for r in records for s in r.steps) / n,
+        "sage_need_share": 100 * needed / actions,
+        "sage_calls": sum(reason is not None for reason in reasons) / n,
+        "critical_calls": reasons.count(CRITICAL) / n,
         "llm_calls": len(calls) / n,
         "prompt_tokens": sum(int(c.get("prompt_tokens", 0)) for c in calls) / n,
         "completion_tokens": sum(int(c.get("completion_tokens", 0)) for c in calls) / n,
@@ -83,7 +111,8 @@ def round_row(index: int, folder: Path, results: Results, records: Sequence[Epis
         score_low=overall.score_low, score_high=overall.score_high, success=overall.success,
         success_low=overall.success_low, success_high=overall.success_high,
         swift_share=costs["swift_share"], sage_share=costs["sage_share"],
-        sage_calls=costs["sage_calls"], llm_calls=costs["llm_calls"],
+        sage_need_share=costs["sage_need_share"], sage_calls=costs["sage_calls"],
+        critical_calls=costs["critical_calls"], llm_calls=costs["llm_calls"],
         prompt_tokens=costs["prompt_tokens"], completion_tokens=costs["completion_tokens"],
         usd=usd_per_episode(costs, price_model), harvested=harvested, used=used,
     )  # fmt: skip
@@ -96,20 +125,22 @@ def _interval(value: float, low: float | None, high: float | None) -> str:
 
 
 HEADER = (
-    "| Round | Episodes | Score [CI] | Success % [CI] | Swift % | Sage % | Sage calls/ep "
-    "| LLM calls/ep | Prompt tok/ep | Completion tok/ep | $/ep | Harvested | Used |"
+    "| Round | Episodes | Score [CI] | Success % [CI] | Swift % | Sage % | Sage % for need "
+    "| Sage calls/ep | critical/ep | LLM calls/ep | Prompt tok/ep | Completion tok/ep | $/ep "
+    "| Harvested | Used |"
 )
 
 
 def improve_markdown(rows: Sequence[RoundRow], notes: Sequence[str] = ()) -> str:
     """The per-round table, then the dev run folders and ``notes``."""
-    lines = [HEADER, "|" + "---:|" * 13]
+    lines = [HEADER, "|" + "---:|" * (HEADER.count("|") - 1)]
     for r in rows:
         usd = "—" if r.usd is None else f"{r.usd:.4f}"
         lines.append(
             f"| {r.round} | {r.episodes} | {_interval(r.score, r.score_low, r.score_high)} | "
             f"{_interval(r.success, r.success_low, r.success_high)} | {r.swift_share:.1f} | "
-            f"{r.sage_share:.1f} | {r.sage_calls:.2f} | {r.llm_calls:.2f} | "
+            f"{r.sage_share:.1f} | {r.sage_need_share:.1f} | {r.sage_calls:.2f} | "
+            f"{r.critical_calls:.2f} | {r.llm_calls:.2f} | "
             f"{r.prompt_tokens:,.0f} | {r.completion_tokens:,.0f} | {usd} | {r.harvested:,} | "
             f"{r.used:,} |"
         )
@@ -139,6 +170,8 @@ def plot_rounds(rows: Sequence[RoundRow], path: Path) -> Path:
     axes[0].set(title="Dev score and success (95% CI)", xlabel="round", ylim=(0, 100))
     axes[1].plot(x, [r.swift_share for r in rows], marker="o", label="Swift")
     axes[1].plot(x, [r.sage_share for r in rows], marker="o", label="Sage")
+    axes[1].plot(x, [r.sage_need_share for r in rows], marker="o", linestyle="--",
+                 label="Sage, for need")  # fmt: skip
     axes[1].set(title="Share of actions (%)", xlabel="round", ylim=(0, 100))
     axes[2].plot(x, [r.llm_calls for r in rows], marker="o", label="LLM calls")
     axes[2].plot(x, [r.sage_calls for r in rows], marker="o", label="Sage calls")

@@ -9,6 +9,7 @@ weights (``swiftsage.config.paths.swift_key``).
 from __future__ import annotations
 
 import json
+import logging
 import shutil
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
@@ -20,6 +21,7 @@ if TYPE_CHECKING:  # transformers costs seconds to import: runs without Swift ne
     from transformers import PreTrainedModel, PreTrainedTokenizerBase
 
 META_FILE = "swiftsage.json"
+log = logging.getLogger(__name__)
 
 
 class MissingArtifactError(SwiftsageError):
@@ -94,6 +96,24 @@ def export_artifact(
 
 def is_artifact(path: Path) -> bool:
     return (Path(path) / META_FILE).is_file()
+
+
+@dataclass(frozen=True)
+class TrainResult:
+    """Where the trained Swift is and what it reached (``path`` is None after a dev run)."""
+
+    path: Path | None
+    meta: SwiftMeta | None
+    trained: bool  # False when an existing artifact was reused
+
+
+def reuse_trained(out: Path, *, force: bool = False) -> TrainResult | None:
+    """The Swift already exported to ``out``, unless ``force`` asks to train it again
+    (decided without loading torch or Lightning)."""
+    if force or not is_artifact(out):
+        return None
+    log.info("reusing the trained Swift at %s (force=true retrains)", out)
+    return TrainResult(out, read_meta(out), trained=False)
 
 
 def read_meta(path: Path) -> SwiftMeta:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import logging
 import shutil
 from collections.abc import Mapping, Sequence
-from dataclasses import asdict, dataclass, replace
+from dataclasses import asdict, replace
 from pathlib import Path
 from typing import Any
 
@@ -18,7 +18,12 @@ from transformers import PreTrainedTokenizerBase
 
 from swiftsage.data.config import DataConfig
 from swiftsage.errors import ConfigError, SwiftsageError
-from swiftsage.swift.artifact import SwiftMeta, export_artifact, is_artifact, read_meta
+from swiftsage.swift.artifact import (
+    SwiftMeta,
+    TrainResult,
+    export_artifact,
+    reuse_trained,
+)
 from swiftsage.swift.checkpoint_io import AtomicCheckpointIO
 from swiftsage.swift.config import ModelConfig, TrainConfig
 from swiftsage.swift.datamodule import SwiftDataModule
@@ -35,15 +40,6 @@ class MissingDatasetError(SwiftsageError):
 
 class OutOfMemory(SwiftsageError):
     """Training ran out of (GPU or CPU) memory."""
-
-
-@dataclass(frozen=True)
-class TrainResult:
-    """Where the trained Swift is and what it reached (``path`` is None after a dev run)."""
-
-    path: Path | None
-    meta: SwiftMeta | None
-    trained: bool  # False when an existing artifact was reused
 
 
 def train_swift(
@@ -81,9 +77,9 @@ def train_swift(
             f"trainer.accelerator={accelerator} but this machine has no CUDA GPU; "
             "train on the CPU with trainer=cpu"
         )
-    if is_artifact(out) and not force:
-        log.info("reusing the trained Swift at %s (force=true retrains)", out)
-        return TrainResult(out, read_meta(out), trained=False)
+    reused = reuse_trained(out, force=force)
+    if reused is not None:
+        return reused
     _require_dataset(data, dataset)
 
     if model_cfg.train.num_threads:
