@@ -86,9 +86,9 @@ def _names_a_thing(name: str) -> bool:
 
 
 def pour_objects(action: str) -> tuple[str, str] | None:
-    """The two objects of a ``pour a in b`` whose ``in`` is ambiguous (three or more), split
-    where both halves can name objects; where several splits can, the last ``in`` (the
-    reading of the plain phrase). ``None`` for any other action."""
+    """The two objects of a ``pour a in b`` with more than one ``in``, split where both
+    halves can name objects; where several splits can, at the last ``in`` (the reading of
+    the plain phrase). ``None`` for any other action."""
     if not action.startswith(_POUR):
         return None
     parts = action[len(_POUR) :].split(_IN)
