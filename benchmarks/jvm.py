@@ -22,6 +22,7 @@ import argparse
 import resource
 import statistics
 import time
+from collections.abc import Sequence
 from dataclasses import replace
 
 from common import compose_run
@@ -51,23 +52,26 @@ def children_cpu() -> float:
     return usage.ru_utime + usage.ru_stime
 
 
+def play(world: ScienceWorldSession, actions: Sequence[str]) -> int:
+    """Take ``actions``, reading the valid-action list before each; how many were taken."""
+    for action in actions:
+        world.valid_actions()
+        world.step(action)
+    return len(actions)
+
+
 def session(options: JvmOptions, per_task: int) -> tuple[float, float, int]:
     """JVM CPU seconds, wall seconds and steps of one session (``per_task`` 0: ``start``)."""
     cpu, start, steps = children_cpu(), time.perf_counter(), 0
     with ScienceWorldSession(options) as world:
         if not per_task:
             world.load(get_task(TASKS[0]), 0, simplifications="easy")
-            for action in START_ACTIONS:
-                world.valid_actions()
-                world.step(action)
-                steps += 1
-        for task_id in TASKS if per_task else ():
-            for variation in describe_task(world, task_id)["dev"][:per_task]:
-                world.load(get_task(task_id), variation, gold_path=True)
-                for action in world.gold_actions():
-                    world.valid_actions()
-                    world.step(action)
-                    steps += 1
+            steps = play(world, START_ACTIONS)
+        else:
+            for task_id in TASKS:
+                for variation in describe_task(world, task_id)["dev"][:per_task]:
+                    world.load(get_task(task_id), variation, gold_path=True)
+                    steps += play(world, world.gold_actions())
     return children_cpu() - cpu, time.perf_counter() - start, steps
 
 

@@ -50,9 +50,7 @@ CRITICAL = "critical"  # the switch's reason for a hand-over Swift's skill canno
 
 def _call_reason(step: StepLog) -> str | None:
     """Why the switch called Sage at ``step`` (``None``: no call there)."""
-    if not step.info.get("sage_call"):
-        return None
-    return str(step.info.get("switch_reason", step.info.get("reason")))
+    return str(step.switch_reason) if step.info.get("sage_call") else None
 
 
 def _needed_sage_steps(steps: Sequence[StepLog]) -> int:

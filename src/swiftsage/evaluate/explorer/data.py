@@ -145,7 +145,7 @@ def step_view(step: StepLog, trial: int) -> dict[str, Any]:
             "trial": trial,
             "candidates": candidates,
             "sage_call": bool(info.get("sage_call")),
-            "switch_reason": info.get("switch_reason", info.get("reason")),
+            "switch_reason": step.switch_reason,
             "plan": info.get("plan"),
             "buffer": list(buffer) if buffer is not None else None,
             "buffer_size": len(buffer) if buffer is not None else info.get("buffer"),

@@ -40,6 +40,11 @@ class StepLog:
     def tokens(self) -> int:
         return call_tokens(self.llm_calls)
 
+    @property
+    def switch_reason(self) -> Any:
+        """Why the switch handed this step to Sage, as recorded (``reason`` in older records)."""
+        return self.info.get("switch_reason", self.info.get("reason"))
+
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready; a step without Swift candidates keeps the original layout."""
         data = asdict(self)
