@@ -16,9 +16,9 @@ import time
 from collections import defaultdict
 
 from common import compose_run
-from swiftsage.data.collect import GoldJob, describe_task, replay_gold
+from swiftsage.data.collect import GoldJob, replay_gold
 from swiftsage.data.selection import select_variations
-from swiftsage.env import EnvConfig, ScienceWorldSession, open_pool
+from swiftsage.env import EnvConfig, ScienceWorldSession, open_pool, splits_of
 from swiftsage.tasks import TASK_IDS, get_task
 
 
@@ -52,10 +52,7 @@ def main() -> None:
     run = compose_run()  # data=paper, env=scienceworld
     data, down, env = run.data, run.data.downsample, run.env
 
-    with open_pool(env, workers=1, worlds_per_jvm=1) as pool:
-        catalog = {
-            r.key: r.value for r in pool.map_unordered(describe_task, [(t, t) for t in TASK_IDS])
-        }
+    catalog = splits_of(TASK_IDS, env)
     selection = {
         t: select_variations(get_task(t), catalog[t], data.splits, down.variation_caps, down.seed)
         for t in TASK_IDS

@@ -80,8 +80,7 @@ def main() -> None:
     )  # fmt: skip
     cfg = tiny_stack(*overrides)
     make_agent, policy = assemble_agents(cfg)
-    with open_pool(cfg.env, workers=1) as pool:
-        episodes = select_episodes(pool, cfg.eval)
+    episodes = select_episodes(cfg.eval, cfg.env)
     print(f"{len(episodes)} swift_only episodes of up to {args.steps} steps (t5_tiny, CPU)\n")
     if args.split_only:
         runtime_split(overrides, episodes)

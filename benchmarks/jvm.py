@@ -26,8 +26,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 
 from common import compose_run
-from swiftsage.data.collect import describe_task
-from swiftsage.env import JvmOptions, ScienceWorldSession, jvm_options
+from swiftsage.env import JvmOptions, ScienceWorldSession, describe_task, jvm_options
 from swiftsage.tasks import get_task
 
 TASKS = ("4-2", "6-2", "7-1")

@@ -96,7 +96,7 @@ def concurrency(base: list[str], args: argparse.Namespace) -> None:
             parts = assemble_agents(cfg)
             for in_flight in args.in_flight:
                 with open_pool(cfg.env, workers=1, worlds_per_jvm=in_flight) as pool:
-                    episodes = select_episodes(pool, cfg.eval)
+                    episodes = select_episodes(cfg.eval, cfg.env)
                     play(cfg, parts, pool, episodes, server, 0.0, Path(tmp))  # JIT warm-up
                     quick = play(cfg, parts, pool, episodes, server, 0.0, Path(tmp))
                     slow = play(cfg, parts, pool, episodes, server, args.latency, Path(tmp))

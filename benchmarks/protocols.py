@@ -52,7 +52,7 @@ def main() -> None:
     run = compose_run(f"eval={args.eval}", "agent=oracle")
     settings = run.eval.settings_for(run.env, run.agent)
     with open_pool(run.env, workers=args.workers) as pool:
-        episodes = select_episodes(pool, run.eval)
+        episodes = select_episodes(run.eval, run.env)
         jobs = [((t, v), GoldCheck(t, v, settings.simplifications, settings.limit_for(t),
                                    min(settings.move_limit_for(t), 10**9)))
                 for t, v in episodes]  # fmt: skip

@@ -92,7 +92,7 @@ def main() -> None:
             make_agent, policy = assemble_agents(cfg)
             settings = cfg.eval.settings_for(cfg.env, cfg.agent)
             with tempfile.TemporaryDirectory() as tmp, open_pool(cfg.env) as pool:
-                episodes = select_episodes(pool, cfg.eval)
+                episodes = select_episodes(cfg.eval, cfg.env)
                 log = EpisodeLog(Path(tmp) / "episodes.jsonl")
                 evaluator = Evaluator(
                     pool, make_agent, agent_name=name, config_hash=name, episode_log=log,

@@ -10,8 +10,10 @@ import pytest
 
 from helpers.paths import ROOT
 from recipes.evaluate import evaluate
+from swiftsage.env import splits
 from swiftsage.env.grounding import ground_go_to
 from swiftsage.env.view import EnvView
+from swiftsage.evaluate.play import evaluation
 from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog, final_score
 from swiftsage.evaluate.results.tables import side_by_side, summarize
 
@@ -38,12 +40,20 @@ def test_the_oracle_scores_100_on_every_episode(oracle_run):
 
 
 @pytest.mark.integration
-def test_a_rerun_skips_finished_episodes(oracle_run):
+def test_a_rerun_skips_finished_episodes_and_starts_no_simulator(oracle_run, monkeypatch):
     cfg, first = oracle_run
+    table = (first.folder / "results.md").read_text()
+
+    def no_simulator(*args, **kwargs):
+        raise AssertionError("a rerun of a finished run started a simulator pool")
+
+    for module in (evaluation, splits):
+        monkeypatch.setattr(module, "open_pool", no_simulator)
     again = evaluate(cfg, first.folder.parent / "again")
     assert again.folder == first.folder
     assert (again.summary.skipped, again.summary.finished) == (4, 0)
     assert len(list(EpisodeLog(first.folder / "episodes.jsonl"))) == 4
+    assert (first.folder / "results.md").read_text() == table
 
 
 def _run(*overrides, **kwargs):

@@ -12,7 +12,6 @@ from omegaconf import OmegaConf
 from helpers.paths import FIXTURES
 from swiftsage.config.identity import run_identity
 from swiftsage.config.run import RunConfig
-from swiftsage.env import open_pool
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.play.evaluation import select_episodes
 from swiftsage.evaluate.play.records import EpisodeLog, EpisodeRecord, StepLog, final_score
@@ -148,14 +147,12 @@ def test_the_eto_protocols_list_exactly_etos_episodes_and_step_limits(compose_cf
         settings_of("++eval.step_limits={9-9: 15}")
 
 
-@pytest.mark.integration
 def test_the_eto_test_protocol_selects_its_211_test_episodes(compose_run, env_config):
-    with open_pool(env_config, workers=1, worlds_per_jvm=1) as pool:
-        chosen = select_episodes(pool, compose_run("eval=eto_test").eval)
-        assert sorted(chosen) == _eto_pairs("test")[0]
-        outside = compose_run("eval=eto_test", "eval.episodes={4-2: [0]}").eval
-        with pytest.raises(ConfigError, match="not in the test split"):
-            select_episodes(pool, outside)
+    chosen = select_episodes(compose_run("eval=eto_test").eval, env_config)  # no JVM
+    assert sorted(chosen) == _eto_pairs("test")[0]
+    outside = compose_run("eval=eto_test", "eval.episodes={4-2: [0]}").eval
+    with pytest.raises(ConfigError, match="not in the test split"):
+        select_episodes(outside, env_config)
 
 
 def test_per_task_step_limits_fall_back_to_the_protocol_limit(settings_of):

@@ -47,10 +47,10 @@ def test_published_rows_print_beside_ours_and_leave_the_run_folder_alone(compose
 
 
 @pytest.mark.parametrize("option", ["agentgym", "agentboard"])
-def test_protocols_without_published_items_ask_for_them(protocols, option):
+def test_protocols_without_published_items_ask_for_them(protocols, env_config, option):
     protocol = protocols[option]
     with pytest.raises(ConfigError, match=rf"eval={option} selects no episodes: list them"):
-        select_episodes(None, protocol)  # type: ignore[arg-type]  # refused before any JVM
+        select_episodes(protocol, env_config)
 
 
 def test_agentgym_and_agentboard_settings_are_their_sources(protocols):

@@ -127,3 +127,11 @@ def test_a_dry_run_prints_the_plan_and_runs_nothing(compose_cfg, places, capsys)
     assert "plan of recipe=prepare:" in out and "collect ≈2,416 gold episodes" in out
     assert "nothing was run" in out
     assert not (Path(places[1].split("=")[1]) / "data").exists()
+
+
+def test_the_plan_counts_the_simulators_splits_not_the_papers(compose_run, places):
+    # ScienceWorld 1.2.3 has 75 test variations of 4-2, where the paper's Table 2 lists 10
+    run = compose_run("recipe=evaluate", "agent=oracle", "eval=test_all", "eval.tasks=[4-2,8-2]",
+                      *places)  # fmt: skip
+    text = render_plan(plan_stages(run, [Stage.evaluate], run.runs / "o" / "x"), "evaluate")
+    assert "play 79 of 79 episodes" in text

@@ -15,9 +15,9 @@ from typing import cast
 from tqdm.auto import tqdm
 
 from swiftsage import jsonl
-from swiftsage.data.selection import SPLITS, select_variations
+from swiftsage.data.selection import select_variations
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
-from swiftsage.env import EnvPool, ScienceWorldSession, StepRecord
+from swiftsage.env import EnvPool, ScienceWorldSession, StepRecord, task_splits
 from swiftsage.tasks import TaskSpec, get_task
 
 log = logging.getLogger(__name__)
@@ -44,12 +44,6 @@ class ReplayTiming:
     gold_s: float
     replay_s: float
     steps: int
-
-
-def describe_task(session: ScienceWorldSession, task_id: str) -> dict[str, list[int]]:
-    """The variation ids of each split of ``task_id`` (a pool job)."""
-    session.load(get_task(task_id), 0)
-    return {split: session.split_variations(split) for split in SPLITS}
 
 
 def replay_gold(session: ScienceWorldSession, job: GoldJob) -> tuple[Trajectory, ReplayTiming]:
@@ -143,12 +137,7 @@ class Collector:
         cached = json.loads(path.read_text()) if path.exists() else {}
         missing = [t.task_id for t in tasks if t.task_id not in cached]
         if missing:
-            for result in self._pool_().map_unordered(describe_task, [(t, t) for t in missing]):
-                if not result.ok:
-                    raise RuntimeError(
-                        f"could not read the splits of task {result.key}: {result.error}"
-                    )
-                cached[result.key] = result.value
+            cached |= task_splits(missing, self._pool_)
             self.root.mkdir(parents=True, exist_ok=True)
             tmp = path.with_suffix(".tmp")
             tmp.write_text(json.dumps(cached, indent=1, sort_keys=True))

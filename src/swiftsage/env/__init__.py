@@ -13,6 +13,7 @@ from swiftsage.env.session import (
     room_of,
     validate_simplifications,
 )
+from swiftsage.env.splits import Splits, describe_task, splits_of, task_splits
 from swiftsage.env.validity import ParserTable, Trigger, simulator_text
 
 __all__ = [
@@ -25,11 +26,15 @@ __all__ = [
     "ScienceWorldSession",
     "SimulatorDied",
     "SimulatorError",
+    "Splits",
     "StepRecord",
     "Trigger",
+    "describe_task",
     "jvm_options",
     "open_pool",
     "room_of",
     "simulator_text",
+    "splits_of",
+    "task_splits",
     "validate_simplifications",
 ]

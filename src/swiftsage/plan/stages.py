@@ -4,18 +4,20 @@ tokens, price and wall time."""
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 
 from swiftsage.config.run import RunConfig
+from swiftsage.data.selection import select_variations
 from swiftsage.data.trajectories import TrajectoryStore
+from swiftsage.env.splits import measured_splits
 from swiftsage.errors import SwiftsageError
 from swiftsage.evaluate.play.records import RunRecords
 from swiftsage.plan.estimates import PerStep, is_paid, per_step, price_usd
 from swiftsage.swift.artifact import is_artifact
-from swiftsage.tasks import resolve_tasks
+from swiftsage.tasks import TaskSpec, resolve_tasks
 
 
 class Stage(StrEnum):
@@ -41,22 +43,32 @@ class StagePlan:
         return [head, *(f"              {line}" for line in self.work)]
 
 
-def _split_size(task: str, split: str) -> int:
-    spec = resolve_tasks([task])[0]
-    return int({"train": spec.paper_train, "dev": spec.paper_dev, "test": spec.paper_test}[split])
+def _splits(task: TaskSpec) -> Mapping[str, Sequence[int]]:
+    """The task's split variations: measured for the pinned simulator, else contiguous
+    stand-ins of the paper's split sizes (Table 2)."""
+    measured = measured_splits(task.task_id)
+    if measured is not None:
+        return measured
+    dev, test = task.paper_train, task.paper_train + task.paper_dev
+    return {
+        "train": range(dev),
+        "dev": range(dev, test),
+        "test": range(test, test + task.paper_test),
+    }
 
 
 def prepare_plan(run: RunConfig) -> StagePlan:
-    """Gold episodes to replay (the paper's split sizes, capped) and the dataset to write."""
+    """Gold episodes to replay (the data's selection of the splits) and the dataset to write."""
     cached = (run.dataset / "dataset").exists() and not run.force
     if cached:
         return StagePlan(Stage.prepare, run.dataset, True, ())
+    down = run.data.downsample
     wanted = sum(
-        min(_split_size(t.task_id, split), cap)
-        if cap is not None
-        else _split_size(t.task_id, split)
+        len(variations)
         for t in resolve_tasks(run.data.tasks)
-        for split, cap in run.data.splits.items()
+        for variations in select_variations(
+            t, _splits(t), run.data.splits, down.variation_caps, down.seed
+        ).values()
     )
     have = len(TrajectoryStore(run.trajectories).keys())
     work = (
@@ -82,12 +94,12 @@ def train_plan(run: RunConfig) -> StagePlan:
 
 
 def episode_count(run: RunConfig) -> int:
-    """How many episodes the protocol selects (the paper's split sizes, capped)."""
+    """How many episodes the protocol selects."""
     protocol = run.eval
     if protocol.episodes:
         return sum(len(v) for v in protocol.episodes.values())
     limit = protocol.variations_per_task
-    sizes = [_split_size(t.task_id, protocol.split) for t in resolve_tasks(protocol.tasks)]
+    sizes = [len(_splits(t)[protocol.split]) for t in resolve_tasks(protocol.tasks)]
     return sum(size if limit is None else min(size, limit) for size in sizes)
 
 

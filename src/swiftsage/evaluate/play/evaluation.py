@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import os
 from collections.abc import Callable, Mapping
+from contextlib import ExitStack
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, NoReturn
@@ -13,8 +14,7 @@ from omegaconf import OmegaConf
 
 from swiftsage.agents.base import Agent
 from swiftsage.agents.config import AgentConfig
-from swiftsage.data.collect import describe_task
-from swiftsage.env import EnvConfig, EnvPool, open_pool
+from swiftsage.env import EnvConfig, open_pool, splits_of
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.config import EvalConfig, EvalSettings, ExplorerConfig
 from swiftsage.evaluate.explorer import oracle_runs, write_explorer
@@ -73,9 +73,10 @@ class EvalJob:
         return self.folder.name
 
 
-def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]]:
+def select_episodes(protocol: EvalConfig, env: EnvConfig) -> list[tuple[str, int]]:
     """``eval.episodes`` when the protocol lists them, else the first
-    ``variations_per_task`` variations of ``eval.split`` for each task."""
+    ``variations_per_task`` variations of ``eval.split`` for each task (the splits of the
+    pinned simulator are known without a JVM; another release's are read with ``env``)."""
     split = protocol.split
     if split not in ("train", "dev", "test"):
         raise ConfigError(f"unknown eval.split {split!r}; choose from train, dev, test")
@@ -83,9 +84,7 @@ def select_episodes(pool: EnvPool, protocol: EvalConfig) -> list[tuple[str, int]
     if not listed and protocol.variations_per_task == 0:
         _no_episodes(protocol)
     tasks = resolve_tasks(list(listed) if listed else protocol.tasks)
-    jobs = [(t.task_id, t.task_id) for t in tasks]
-    found = pool.map_unordered(describe_task, jobs)
-    splits = {r.key: r.value for r in found if r.ok and r.value is not None}
+    splits = splits_of([t.task_id for t in tasks], env)
     if listed:
         chosen = [(t.task_id, int(v))
                   for t in sorted(tasks, key=lambda t: TASK_IDS.index(t.task_id))
@@ -237,16 +236,19 @@ def _play(
     tracker: WandbTracker | None,
 ) -> tuple[RunSummary, list[tuple[str, int]]]:
     """Play the shard's unfinished episodes; return the summary and the whole selection."""
-    episode_log = EpisodeLog(records_path)
-    with open_pool(job.env) as pool:
-        episodes = select_episodes(pool, job.protocol)
+    episodes = select_episodes(job.protocol, job.env)
+    mine = shard.select(episodes)
+    done = RunRecords(records_path.parent).finished()
+    unplayed = [e for e in mine if (*e, job.agent.name, job.digest) not in done]
+    with ExitStack() as opened:  # a rerun with every episode recorded starts no simulator
+        pool = opened.enter_context(open_pool(job.env)) if unplayed else None
         evaluator = Evaluator(
             pool, make_agent, agent_name=job.agent.name, config_hash=job.digest,
-            episode_log=episode_log, settings=settings, policy=policy,
+            episode_log=EpisodeLog(records_path), settings=settings, policy=policy,
             on_episode=tracker.on_episode if tracker else None, progress=job.progress,
-            done=RunRecords(records_path.parent).finished(),
+            done=done,
         )  # fmt: skip
-        summary = evaluator.run(shard.select(episodes))
+        summary = evaluator.run(mine)
     return summary, episodes
 
 

@@ -136,14 +136,15 @@ class Evaluator:
     on a thread of :class:`Decisions`), so while one waits on its LLM the others step.
     Each episode's agent says what its episodes need (``needs_valid_actions``,
     ``needs_gold_path``); an episode whose agent or simulator fails, in any phase, is
-    recorded as an error and the others go on (:meth:`_fail`).
+    recorded as an error and the others go on (:meth:`_fail`). ``pool`` may be None when
+    every episode asked for is recorded already.
     """
 
     _run: _Run  # the run in progress (set by :meth:`run`)
 
     def __init__(
         self,
-        pool: EnvPool,
+        pool: EnvPool | None,
         make_agent: Callable[[], Agent],
         *,
         agent_name: str,
@@ -155,7 +156,7 @@ class Evaluator:
         progress: bool = True,
         done: Mapping[EpisodeKey, EpisodeRecord] | None = None,
     ) -> None:
-        self.pool = pool
+        self._pool = pool  # None: every episode is recorded already (a rerun)
         self.make_agent = make_agent
         self.agent_name = agent_name
         self.config_hash = config_hash
@@ -197,7 +198,17 @@ class Evaluator:
         bar = EvalProgress(total_steps=budget, done_steps=budget - left, episodes=summary.planned,
                            done=summary.skipped, agent=self.agent_name,
                            enabled=self.progress)  # fmt: skip
-        return _Run(todo, summary, bar, scores, Decisions(self.pool.slots))
+        if todo and self._pool is None:
+            raise ValueError(f"{len(todo)} episode(s) to play and no simulator pool")
+        slots = 1 if self._pool is None else self._pool.slots
+        return _Run(todo, summary, bar, scores, Decisions(slots))
+
+    @property
+    def pool(self) -> EnvPool:
+        """The simulators the episodes play in."""
+        if self._pool is None:
+            raise ValueError("this evaluator has no simulator pool: every episode is recorded")
+        return self._pool
 
     # -- the loop's phases -------------------------------------------------------------
 
