@@ -14,7 +14,7 @@ from omegaconf import OmegaConf
 
 from swiftsage.agents.base import Agent
 from swiftsage.agents.config import AgentConfig
-from swiftsage.env import EnvConfig, open_pool, splits_of
+from swiftsage.env import EnvConfig, EnvPool, open_pool, splits_of
 from swiftsage.errors import ConfigError
 from swiftsage.evaluate.config import EvalConfig, EvalSettings, ExplorerConfig
 from swiftsage.evaluate.explorer import oracle_runs, write_explorer
@@ -25,6 +25,7 @@ from swiftsage.evaluate.play.records import (
     RunRecords,
     finished_by_key,
     run_records,
+    unfinished,
 )
 from swiftsage.evaluate.play.runner import Evaluator, Proposer, RunSummary
 from swiftsage.evaluate.play.shards import Shard, shard_lock
@@ -239,9 +240,10 @@ def _play(
     episodes = select_episodes(job.protocol, job.env)
     mine = shard.select(episodes)
     done = RunRecords(records_path.parent).finished()
-    unplayed = [e for e in mine if (*e, job.agent.name, job.digest) not in done]
     with ExitStack() as opened:  # a rerun with every episode recorded starts no simulator
-        pool = opened.enter_context(open_pool(job.env)) if unplayed else None
+        pool: EnvPool | None = None
+        if unfinished(mine, done, job.agent.name, job.digest):
+            pool = opened.enter_context(open_pool(job.env))
         evaluator = Evaluator(
             pool, make_agent, agent_name=job.agent.name, config_hash=job.digest,
             episode_log=EpisodeLog(records_path), settings=settings, policy=policy,

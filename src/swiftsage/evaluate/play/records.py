@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import logging
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any, Literal
@@ -236,6 +236,17 @@ def finished_by_key(records: Iterable[EpisodeRecord]) -> dict[EpisodeKey, Episod
         if record.status == "finished":
             done.setdefault(record.key, record)
     return done
+
+
+def unfinished(
+    episodes: Iterable[tuple[str, int]],
+    done: Mapping[EpisodeKey, EpisodeRecord],
+    agent: str,
+    config_hash: str,
+) -> list[tuple[str, int]]:
+    """The ``(task id, variation)`` pairs of ``episodes`` that ``done`` holds no finished
+    record of for this agent and config, in order."""
+    return [e for e in episodes if (*e, agent, config_hash) not in done]
 
 
 def run_records(folder: Path) -> list[EpisodeRecord]:

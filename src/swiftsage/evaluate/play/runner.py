@@ -28,6 +28,7 @@ from swiftsage.evaluate.play.records import (
     StepLog,
     TrialRecord,
     final_score,
+    unfinished,
 )
 from swiftsage.llm.errors import BudgetExceeded
 from swiftsage.tasks import get_task
@@ -190,7 +191,7 @@ class Evaluator:
         """The run's state: the episodes not finished yet, the finished ones' scores."""
         done = self.log.finished() if self._done is None else self._done
         ours = (self.agent_name, self.config_hash)
-        todo = deque(e for e in episodes if (*e, *ours) not in done)
+        todo = deque(unfinished(episodes, done, *ours))
         summary = RunSummary(planned=len(episodes), skipped=len(episodes) - len(todo))
         scores = [record.score for key, record in done.items() if key[2:] == ours]
         budget = sum(self.settings.limit_for(task) for task, _ in episodes)
