@@ -55,6 +55,20 @@ def test_a_bad_task_id_fails_before_any_model_load_and_leaves_no_run_folder(
     assert "cannot estimate" in capsys.readouterr().out
 
 
+@pytest.mark.parametrize(("override", "problem"), [
+    ("eval.split=tset", "unknown eval.split 'tset'; choose from train, dev, test"),
+    ("+data.splits.tset=1", "data.splits: unknown split(s) ['tset']; choose from train, dev, test"),
+])  # fmt: skip
+def test_an_unknown_split_is_named_by_the_preflight_not_a_crash_of_the_plan(
+    compose_run, places, capsys, override, problem
+):
+    run = compose_run("recipe=pipeline", "agent=oracle", override, *places)
+    with pytest.raises(PreflightError) as err:
+        begin(run, "pipeline", [Stage.prepare, Stage.evaluate], eval_folder=run.runs / "x")
+    assert problem in err.value.problems
+    assert "cannot estimate" in capsys.readouterr().out
+
+
 def test_unknown_splits_and_unwritable_outputs_are_named(compose_run, tmp_path):
     blocked = tmp_path / "a-file"
     blocked.write_text("")
