@@ -15,10 +15,13 @@ import tempfile
 import threading
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from released_code import EnoughSteps, Released, SessionEnv
 from released_script import first_difference, react_reply, sage_reply, swift_beams
+
+if TYPE_CHECKING:
+    from swiftsage.swift.candidates import Candidates
 
 STEP_HEADER = "-" * 50 + "Variation: "
 SWIFT_PATH = "Buffer is not useful. Switch to Fast Agent."
@@ -236,9 +239,11 @@ class ScriptedSwift:
     def __init__(self) -> None:
         self.inputs: list[str] = []
 
-    def propose(self, contexts: list[str], k: int | None = None) -> list[list[str]]:
+    def rank(self, contexts: list[str], k: int | None = None) -> list[Candidates]:
+        from swiftsage.swift.candidates import Candidates
+
         self.inputs += contexts
-        return [swift_beams(c, k or 5) for c in contexts]
+        return [Candidates(swift_beams(c, k or 5)) for c in contexts]
 
 
 class Watched:

@@ -8,13 +8,16 @@ import pytest
 from helpers.episodes import start_for
 from helpers.llm_server import Reply
 from recipes.evaluate import evaluate
+from swiftsage.agents.original import OriginalSwiftSage
 from swiftsage.agents.swiftsage import SwiftSageAgent
 from swiftsage.env.episode import StepRequest, take_step
+from swiftsage.errors import ConfigError
 from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.llm import LLM
 from swiftsage.llm.config import RetryConfig
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.sage import Sage
+from swiftsage.swift.candidates import Candidates
 from swiftsage.swift.context import ContextBuilder
 
 PLAN = "Q1: a non-living thing, e.g. the bowl in the kitchen.\nQ4: go to the kitchen.\nQ5: none."
@@ -29,15 +32,15 @@ class Episode:
         self.context = agent.observe(self.view)
 
     def step(self, candidates=()):
-        decision = self.agent.act(self.view, list(candidates))
+        ranked = candidates if isinstance(candidates, Candidates) else Candidates(candidates)
+        decision = self.agent.act(self.view, ranked)
         self.view = take_step(self.session, StepRequest(decision.action))
         self.context = self.agent.observe(self.view)
         return decision
 
 
-@pytest.fixture
-def agent(compose_run, llm_server):
-    cfg = compose_run()
+def make_agent(compose_run, llm_server, *overrides: str) -> SwiftSageAgent:
+    cfg = compose_run(*overrides)
     llm = LLM(
         "openai/scripted",
         api_base=llm_server.base_url,
@@ -47,6 +50,11 @@ def agent(compose_run, llm_server):
     sage = Sage.from_config(llm, cfg.prompt, trajectories=None)
     contexts = ContextBuilder.from_data_config(cfg.data)
     return SwiftSageAgent(contexts, sage, cfg.switch)
+
+
+@pytest.fixture
+def agent(compose_run, llm_server):
+    return make_agent(compose_run, llm_server)
 
 
 def test_swift_acts_while_nothing_is_wrong(session, agent, llm_server):
@@ -78,6 +86,53 @@ def test_a_critical_focus_waits_for_sage(session, agent, llm_server):
     # once Sage has run, Swift may focus (on something valid) by itself
     focus = next(a for a in episode.view.valid_actions if a.startswith("focus on"))
     assert episode.step([focus]).module == "swift"
+
+
+def test_a_confident_swift_takes_a_critical_focus_itself(session, compose_run, llm_server):
+    """switch.critical_confidence: the first focus is Swift's when its beam is sure of it."""
+    agent = make_agent(compose_run, llm_server, "switch.critical_confidence=0.9")
+    episode = Episode(session, agent)
+    focus = next(a for a in episode.view.valid_actions if a.startswith("focus on"))
+    decision = episode.step(Candidates([focus, "look around"], [0.95, 0.01]))
+    assert (decision.module, decision.action, llm_server.count) == ("swift", focus, 0)
+    assert decision.info["candidate_probabilities"] == [0.95, 0.01]  # kept for a replay
+
+
+def test_an_unsure_swift_still_hands_a_critical_focus_to_sage(session, compose_run, llm_server):
+    agent = make_agent(compose_run, llm_server, "switch.critical_confidence=0.9")
+    llm_server.script(Reply(PLAN), Reply("Action 1: TELEPORT(kitchen)"))
+    episode = Episode(session, agent)
+    focus = next(a for a in episode.view.valid_actions if a.startswith("focus on"))
+    decision = episode.step(Candidates([focus], [0.89]))
+    assert decision.info["reason"] == "critical" and decision.module == "sage"
+
+
+def test_the_critical_confidence_needs_the_candidates_probabilities(
+    session, compose_run, llm_server
+):
+    agent = make_agent(compose_run, llm_server, "switch.critical_confidence=0.9")
+    episode = Episode(session, agent)
+    focus = next(a for a in episode.view.valid_actions if a.startswith("focus on"))
+    with pytest.raises(ValueError, match="probability of each Swift candidate"):
+        episode.step([focus])
+
+
+def test_the_paper_presets_never_record_candidate_probabilities(session, agent):
+    decision = Episode(session, agent).step(Candidates(["look around"], [0.5]))
+    assert decision.module == "swift" and "candidate_probabilities" not in decision.info
+
+
+@pytest.mark.parametrize("threshold", ["0", "1.5", "-0.2"])
+def test_a_critical_confidence_outside_0_1_is_refused(compose_run, llm_server, threshold):
+    with pytest.raises(ConfigError, match="a probability in"):
+        make_agent(compose_run, llm_server, f"switch.critical_confidence={threshold}")
+
+
+def test_the_released_switch_refuses_the_critical_confidence(compose_run):
+    cfg = compose_run("switch=original", "switch.critical_confidence=0.9")
+    contexts = ContextBuilder.from_data_config(cfg.data)
+    with pytest.raises(ConfigError, match="force_sage_after_swift_focus"):
+        OriginalSwiftSage(contexts, None, cfg.switch, cfg.agent.stop, validity=cfg.switch.validity)
 
 
 def test_an_exception_after_swifts_action_hands_over(session, agent, llm_server):

@@ -132,3 +132,15 @@ def test_validity_accepted_leaves_a_run_identity_as_it_was(compose_cfg):
     react = compose_cfg("agent=react", "agent/rules=react_original", "agent.validity=accepted")
     assert "validity" not in str(run_identity(RunConfig.of(react))["agent"])
     assert "validity" not in str(run_identity(RunConfig.of(compose_cfg("agent=react")))["agent"])
+
+
+def test_the_critical_confidence_is_off_in_every_preset_and_names_its_own_runs(compose_cfg):
+    for switch in ("paper", "original"):
+        assert compose_cfg("agent=swiftsage", f"switch={switch}").switch.critical_confidence is None
+    plain = run_identity(RunConfig.of(compose_cfg("agent=swiftsage")))
+    assert "critical_confidence" not in str(plain)  # runs made before the option keep their folder
+    confident = compose_cfg("agent=swiftsage", "switch.critical_confidence=0.9")
+    assert (
+        run_identity(RunConfig.of(confident))["agent"]["build"]["switch"]["critical_confidence"]
+        == 0.9
+    )

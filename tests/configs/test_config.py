@@ -188,12 +188,16 @@ def test_a_config_saved_before_keys_were_added_reads_at_their_old_values(compose
         (saved["agent"], "validity"), (saved["agent"]["build"], "validity"),
         (saved["agent"]["build"]["switch"], "validity"), (saved["switch"], "validity"),
         (saved["model"], "runtime"), (saved["model"], "ct2"), (saved["eval"], "published"),
+        (saved["switch"], "critical_confidence"),
+        (saved["agent"]["build"]["switch"], "critical_confidence"),
     ]:  # fmt: skip
         del node[key]
     run = RunConfig.of(OmegaConf.create(saved))
     assert run.agent.validity == "accepted" and run.switch.validity == "accepted"
     assert run.agent.build.validity == "accepted" and run.model.runtime == "torch"
     assert run.eval.published == []
+    assert run.switch.critical_confidence is None
+    assert run.agent.build.switch.critical_confidence is None
 
 
 @pytest.mark.parametrize(

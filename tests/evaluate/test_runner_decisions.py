@@ -12,13 +12,14 @@ from swiftsage.env import open_pool
 from swiftsage.env.view import EnvView
 from swiftsage.evaluate.play.records import EpisodeLog
 from swiftsage.evaluate.play.runner import Evaluator
+from swiftsage.swift.candidates import Candidates
 
 
 class RankedProposer:
     """Ranks every context the same way (a real policy is not needed for the runner)."""
 
-    def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
-        return [["look around", "inventory"] for _ in contexts]
+    def rank(self, contexts: Sequence[str], k: int | None = None) -> list[Candidates]:
+        return [Candidates(["look around", "inventory"]) for _ in contexts]
 
 
 class LookTwiceThenStop:

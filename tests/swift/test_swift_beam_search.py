@@ -7,7 +7,7 @@ from transformers.integrations.sdpa_attention import sdpa_attention_forward
 
 from swiftsage.config.run import RunConfig
 from swiftsage.swift.backbone import load_pretrained
-from swiftsage.swift.beam_search import beam_search, grouped_cross_attention
+from swiftsage.swift.beam_search import Beam, beam_search, grouped_cross_attention
 
 BEAMS, NEW_TOKENS = 5, 16
 
@@ -37,7 +37,7 @@ def reference(model, tokenizer, context: str) -> list[list[int]]:
     return [ids[: ids.index(eos) + 1] if eos in ids else ids for ids in beams]
 
 
-def ours(model, tokenizer, contexts: list[str], encoder_batch_size=None) -> list[list[list[int]]]:
+def searched(model, tokenizer, contexts: list[str], encoder_batch_size=None) -> list[list[Beam]]:
     inputs = tokenizer(contexts, padding=True, truncation=True, max_length=128, return_tensors="pt")
     return beam_search(
         model,
@@ -49,6 +49,11 @@ def ours(model, tokenizer, contexts: list[str], encoder_batch_size=None) -> list
     )
 
 
+def ours(model, tokenizer, contexts: list[str], encoder_batch_size=None) -> list[list[list[int]]]:
+    found = searched(model, tokenizer, contexts, encoder_batch_size)
+    return [[beam.ids for beam in beams] for beams in found]
+
+
 def test_each_context_gets_the_beams_of_transformers_generate(model_and_inputs):
     model, tokenizer, contexts = model_and_inputs
     expected = [reference(model, tokenizer, context) for context in contexts]
@@ -58,6 +63,18 @@ def test_each_context_gets_the_beams_of_transformers_generate(model_and_inputs):
     assert ours(model, tokenizer, contexts, encoder_batch_size=1) == expected
     assert any(len(ids) < NEW_TOKENS for beams in batched for ids in beams)
     assert all(ids and len(ids) <= NEW_TOKENS for beams in batched for ids in beams)
+
+
+def test_each_beam_carries_the_summed_log_probability_of_its_tokens(model_and_inputs):
+    model, tokenizer, contexts = model_and_inputs
+    for context, beams in zip(contexts, searched(model, tokenizer, contexts), strict=True):
+        inputs = tokenizer([context], truncation=True, max_length=128, return_tensors="pt")
+        for beam in beams:
+            labels = torch.tensor([beam.ids])
+            with torch.inference_mode():
+                logits = model(**inputs, labels=labels).logits
+            summed = torch.log_softmax(logits[0], -1).gather(1, labels[0, :, None]).sum()
+            assert beam.log_probability == pytest.approx(float(summed), abs=1e-4)
 
 
 def test_beams_of_a_context_share_its_keys_and_values():

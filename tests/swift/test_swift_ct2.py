@@ -42,6 +42,11 @@ def test_float32_gives_torchs_candidates_on_every_dev_context(trained):
     ct2 = ct2_policy(path)
     assert ct2.propose(contexts) == torch_policy.propose(contexts)
     assert ct2.propose(contexts[:6], k=8) == torch_policy.propose(contexts[:6], k=8)
+    for ours, theirs in zip(ct2.rank(contexts[:6]), torch_policy.rank(contexts[:6]), strict=True):
+        # exp of a log-probability summed over up to NEW_TOKENS tokens
+        assert ours.probabilities == pytest.approx(
+            theirs.probabilities, rel=NEW_TOKENS * SCORE_TOLERANCE
+        )
 
 
 def test_float32_beams_and_scores_match_torchs_search(trained):
@@ -54,7 +59,7 @@ def test_float32_beams_and_scores_match_torchs_search(trained):
     for ids, beams in zip(sources, ours, strict=True):
         expected = beam_search(model.eval(), torch.tensor([ids]), torch.ones(1, len(ids)),
                                num_beams=BEAMS, max_new_tokens=NEW_TOKENS)[0]  # fmt: skip
-        assert [list(h.ids) for h in beams] == expected
+        assert [list(h.ids) for h in beams] == [beam.ids for beam in expected]
         for beam in beams:
             labels = torch.tensor([beam.ids])
             with torch.inference_mode():

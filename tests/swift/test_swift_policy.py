@@ -1,5 +1,7 @@
 """Save → load → propose: batched beam search over a trained t5_tiny, and loading errors."""
 
+import math
+
 import pytest
 from datasets import load_from_disk
 
@@ -30,6 +32,21 @@ def test_propose_returns_k_distinct_non_empty_candidates_per_context(trained):
         assert all(candidate.strip() for candidate in candidates)
     assert all(len(c) <= 3 for c in policy.propose(contexts[:2], k=3))
     assert len(policy.propose(contexts[:1], k=8)[0]) == 8  # beams widen to k
+
+
+def test_rank_gives_each_candidate_its_beams_probability(trained):
+    _, path, contexts = trained
+    policy = SwiftPolicy.from_artifact(path)
+    ranked = policy.rank(contexts[:4])
+    assert [list(c) for c in ranked] == policy.propose(contexts[:4])
+    sources = policy.tokenizer(contexts[:4], truncation=True, max_length=128)["input_ids"]
+    beams = policy.engine.search(sources, num_beams=5, max_new_tokens=policy.max_new_tokens)
+    for candidates, found in zip(ranked, beams, strict=True):
+        assert len(candidates.probabilities) == len(candidates)
+        assert all(0 < p <= 1 for p in candidates.probabilities)
+        first = policy.tokenizer.decode(found[0].ids, skip_special_tokens=True).strip()
+        assert candidates.probability(first) == pytest.approx(math.exp(found[0].log_probability))
+        assert candidates.probability("not a candidate") is None
 
 
 def test_batching_keeps_each_context_its_own_answer(trained):

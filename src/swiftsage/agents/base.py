@@ -2,8 +2,9 @@
 
 Per step the evaluator hands each agent the new view (:meth:`Agent.observe`, which may
 return a Swift context), ranks the contexts of all running episodes in one batched
-:meth:`SwiftPolicy.propose` call, and then calls :meth:`Agent.act` with the candidates
-(``None`` when the agent asked for none). ``observe`` and ``act`` alternate, once per step.
+:meth:`SwiftPolicy.rank` call, and then calls :meth:`Agent.act` with the candidates
+(:class:`~swiftsage.swift.candidates.Candidates`; ``None`` when the agent asked for none).
+``observe`` and ``act`` alternate, once per step.
 
 An agent that plays an episode several times (Reflexion) also has ``retry(score)``: the
 evaluator calls it when a trial ends, with the trial's score; a :class:`Retry` asks for

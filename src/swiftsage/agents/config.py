@@ -96,6 +96,9 @@ class SwitchConfig:
     stuck_window: int = MISSING
     max_buffer_failures: int = MISSING
     critical_prefixes: list[str] = MISSING
+    # Swift takes a critical action itself, Sage not having run, when its beam gives that
+    # action at least this probability; null: never (the paper's rule, in every preset)
+    critical_confidence: float | None = MISSING
     exception_phrases: list[str] = MISSING
 
 

@@ -3,8 +3,9 @@
 Switch rules (paper §3.4 and appendix B.3; thresholds and phrases in ``switch/``):
 Swift hands over to Sage when the last ``stuck_window`` rewards sum to 0 (stuck), when
 none of its candidates is valid now (invalid), when its choice is a critical action such
-as ``focus on`` and Sage has not run yet (critical), or when the observation of Swift's
-own last action signals an exception. Sage's buffer is then executed action by action;
+as ``focus on`` and Sage has not run yet (critical; with ``critical_confidence`` set, only
+when Swift's beam gives that action less than that probability), or when the observation
+of Swift's own last action signals an exception. Sage's buffer is then executed action by action;
 it is dropped after ``max_buffer_failures`` consecutive invalid or exception-raising
 actions, and control returns to Swift when it is empty.
 """
@@ -23,8 +24,10 @@ from swiftsage.classes import named_class
 from swiftsage.env import LOOK_AROUND
 from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
+from swiftsage.errors import ConfigError
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
+from swiftsage.swift.candidates import Candidates
 
 if TYPE_CHECKING:
     from swiftsage.baselines.rerank import SentenceReranker
@@ -73,6 +76,7 @@ class SwiftSageAgent(SwiftSageLoop):
             sage, switch.max_buffer_failures, self.signals_exception, self.validity
         )
         self._critical = tuple(switch.critical_prefixes)
+        self._confident = _confidence(switch.critical_confidence)
         self.task_id = ""
         self.sage_has_run = False
         self._last_from_buffer = False
@@ -103,12 +107,15 @@ class SwiftSageAgent(SwiftSageLoop):
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
         if self.buffer:
             return self._pop(view)
-        candidates = list(candidates or ())
+        ranked = candidates if isinstance(candidates, Candidates) else Candidates(candidates or ())
+        candidates = list(ranked)
         test = validity_test(self.validity, view)
         choice = best_candidate(candidates, test, self.history.last_action)
-        reason = self._reason_to_switch(view, choice)
+        reason = self._reason_to_switch(view, choice, ranked)
         self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
         valid = {"candidates_valid": [test(c) for c in candidates], **validity_info(self.validity)}
+        if self._confident is not None:  # what the decision rested on, for a replay
+            valid["candidate_probabilities"] = list(ranked.probabilities)
         if reason is None:
             assert choice is not None  # an invalid choice is a reason to switch
             return Decision(choice, "swift", info=self._with_dropped(valid))
@@ -120,11 +127,14 @@ class SwiftSageAgent(SwiftSageLoop):
         # Sage gave nothing usable now: Swift's valid choice, or a free look around
         return Decision(choice or LOOK_AROUND, "swift", calls, self._with_dropped(info | valid))
 
-    def _reason_to_switch(self, view: EnvView, choice: str | None) -> str | None:
+    def _reason_to_switch(
+        self, view: EnvView, choice: str | None, ranked: Candidates
+    ) -> str | None:
         last = view.step
         if choice is None:
             return "invalid"
-        if choice.startswith(self._critical) and not self.sage_has_run:
+        critical = choice.startswith(self._critical) and not self.sage_has_run
+        if critical and not self._sure_of(choice, ranked):
             return "critical"
         swift_acted = last is not None and not self._last_from_buffer
         if swift_acted and last is not None and self.signals_exception(last.observation):
@@ -132,6 +142,18 @@ class SwiftSageAgent(SwiftSageLoop):
         if self.stuck():
             return "stuck"
         return None
+
+    def _sure_of(self, choice: str, ranked: Candidates) -> bool:
+        """Whether Swift may take the critical ``choice`` itself (``critical_confidence``)."""
+        if self._confident is None:
+            return False
+        probability = ranked.probability(choice)
+        if probability is None:
+            raise ValueError(
+                "switch.critical_confidence needs the probability of each Swift candidate, "
+                "and these candidates came without them"
+            )
+        return probability >= self._confident
 
     def _call_sage(self, view: EnvView, reason: str) -> tuple[tuple[dict, ...], dict]:
         state = SageState(self.task_id, self.history.task, tuple(self.history.executed[1:]),
@@ -153,6 +175,15 @@ class SwiftSageAgent(SwiftSageLoop):
     def _with_dropped(self, info: dict) -> dict:
         """``info`` with the buffered actions removed since the last decision, if any."""
         return {**info, **self.buffer.take_dropped()}
+
+
+def _confidence(threshold: float | None) -> float | None:
+    if threshold is not None and not 0 < threshold <= 1:
+        raise ConfigError(
+            f"switch.critical_confidence={threshold}: a probability in (0, 1], or null to "
+            "always hand a critical action to Sage before it has run"
+        )
+    return threshold
 
 
 def build_swiftsage(

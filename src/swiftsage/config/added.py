@@ -35,6 +35,7 @@ def _shipped_sage(node: Mapping[str, Any]) -> str:
 ADDED_KEYS: dict[str, AddedValue] = {
     "validity": "accepted",  # agent/, agent.build, switch/, agent.rules
     "agent_class": _shipped_agent,  # switch/
+    "critical_confidence": None,  # switch/
     "sage_class": _shipped_sage,  # prompt/ (Sage's)
     "formal_keeps_spaces": False,  # prompt.original
     "formal_literals": {},  # prompt.original

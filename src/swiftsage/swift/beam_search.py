@@ -14,6 +14,7 @@ does much less work per step:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from typing import Any
 
 import torch
@@ -54,6 +55,15 @@ AttentionInterface.register(GROUPED_ATTENTION, grouped_cross_attention)
 AttentionMaskInterface.register(GROUPED_ATTENTION, sdpa_mask)
 
 
+@dataclass(frozen=True)
+class Beam:
+    """A finished generation: its token ids (up to and including the end-of-sequence token,
+    when it ended on one) and the summed log-probability of those tokens."""
+
+    ids: list[int]
+    log_probability: float
+
+
 @torch.inference_mode()
 def beam_search(
     model: PreTrainedModel,
@@ -64,8 +74,8 @@ def beam_search(
     max_new_tokens: int,
     min_new_tokens: int = 1,
     encoder_batch_size: int | None = None,
-) -> list[list[list[int]]]:
-    """The ``num_beams`` best generations of every context (token ids, best first).
+) -> list[list[Beam]]:
+    """The ``num_beams`` best generations of every context, best first.
 
     Uses the model's ``decoder_start_token_id``, ``eos_token_id`` and ``length_penalty``;
     a generation ends with its end-of-sequence token unless it reached ``max_new_tokens``.
@@ -90,7 +100,7 @@ def beam_search(
     scores = torch.zeros(count, 1, device=device)  # open beams' summed log-probabilities
     best = torch.full((count, num_beams), -torch.inf, device=device)  # finished, best first
     best_tokens = torch.zeros(count, num_beams, max_new_tokens, dtype=torch.long, device=device)
-    generations: list[list[list[int]]] = [[] for _ in range(count)]
+    generations: list[list[Beam]] = [[] for _ in range(count)]
 
     for step in range(max_new_tokens):
         logits = model(
@@ -123,7 +133,9 @@ def beam_search(
             improvable[:] = False
         staying = improvable.nonzero().squeeze(1)
         if len(staying) < len(active):
-            _collect(generations, active[~improvable], best_tokens[~improvable], eos_ids)
+            done = ~improvable
+            _collect(generations, active[done], best_tokens[done], best[done], eos_ids,
+                     length_penalty)  # fmt: skip
             if len(staying) == 0:
                 break
             active, states, mask = active[staying], states[staying], mask[staying]
@@ -152,18 +164,24 @@ def _keep_best(
 
 
 def _collect(
-    generations: list[list[list[int]]],
+    generations: list[list[Beam]],
     contexts: torch.Tensor,
     tokens: torch.Tensor,
+    scores: torch.Tensor,
     eos_ids: torch.Tensor,
+    length_penalty: float,
 ) -> None:
-    """Store the finished generations of ``contexts``, each cut after its first EOS."""
+    """Store the finished generations of ``contexts``, each cut after its first EOS, with
+    its summed log-probability (its ``score`` was divided by ``length ** length_penalty``)."""
     is_eos = torch.isin(tokens, eos_ids)
     lengths = torch.where(is_eos.any(-1), is_eos.int().argmax(-1) + 1, tokens.shape[-1])
-    for context, ranked, ranked_lengths in zip(
-        contexts.tolist(), tokens.tolist(), lengths.tolist(), strict=True
+    for context, ranked, ranked_lengths, ranked_scores in zip(
+        contexts.tolist(), tokens.tolist(), lengths.tolist(), scores.tolist(), strict=True
     ):
-        generations[context] = [ids[:n] for ids, n in zip(ranked, ranked_lengths, strict=True)]
+        generations[context] = [
+            Beam(ids[:n], score * n**length_penalty)
+            for ids, n, score in zip(ranked, ranked_lengths, ranked_scores, strict=True)
+        ]
 
 
 def _encode(

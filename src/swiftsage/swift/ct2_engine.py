@@ -23,6 +23,7 @@ from pathlib import Path
 
 import ctranslate2
 
+from swiftsage.swift.beam_search import Beam
 from swiftsage.swift.config import CT2Config
 from swiftsage.swift.ct2_convert import VOCABULARY_FILE, Decoding, read_decoding
 
@@ -111,9 +112,11 @@ class CT2Engine:
 
     def search(
         self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int
-    ) -> list[list[list[int]]]:
+    ) -> list[list[Beam]]:
         beams = self.scored_search(sources, num_beams=num_beams, max_new_tokens=max_new_tokens)
-        return [[list(h.ids) for h in ranked] for ranked in beams]
+        penalty = self.decoding.length_penalty
+        return [[Beam(list(h.ids), h.score * h.length**penalty) for h in ranked]
+                for ranked in beams]  # fmt: skip
 
     def scored_search(
         self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int

@@ -1,8 +1,9 @@
 """What runs Swift's beam search: the interface ``SwiftPolicy`` needs, and the torch engine.
 
 An engine takes tokenised sources and returns every context's ``num_beams`` best
-generations (token ids up to and including the end-of-sequence token, best first), ranked
-as :func:`~swiftsage.swift.beam_search.beam_search` ranks them. The CTranslate2 engine
+generations (:class:`~swiftsage.swift.beam_search.Beam`: token ids up to and including the
+end-of-sequence token, and their log-probability; best first), ranked as
+:func:`~swiftsage.swift.beam_search.beam_search` ranks them. The CTranslate2 engine
 (:mod:`swiftsage.swift.ct2_engine`) returns the same beams from a converted copy.
 """
 
@@ -14,7 +15,7 @@ from typing import Protocol
 import torch
 from transformers import PreTrainedModel
 
-from swiftsage.swift.beam_search import beam_search
+from swiftsage.swift.beam_search import Beam, beam_search
 
 
 def pick_device(device: str = "auto") -> torch.device:
@@ -27,7 +28,7 @@ def pick_device(device: str = "auto") -> torch.device:
 class BeamEngine(Protocol):
     def search(
         self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int
-    ) -> list[list[list[int]]]:
+    ) -> list[list[Beam]]:
         """The ``num_beams`` best generations of each source, best first."""
         ...
 
@@ -48,7 +49,7 @@ class TorchEngine:
     @torch.inference_mode()
     def search(
         self, sources: Sequence[Sequence[int]], *, num_beams: int, max_new_tokens: int
-    ) -> list[list[list[int]]]:
+    ) -> list[list[Beam]]:
         width = max(len(ids) for ids in sources)
         input_ids = torch.full((len(sources), width), self.pad_token_id, dtype=torch.long)
         attention_mask = torch.zeros((len(sources), width), dtype=torch.long)

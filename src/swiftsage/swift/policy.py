@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import asdict
 from pathlib import Path
@@ -22,6 +23,8 @@ from swiftsage.swift.artifact import (
     read_meta,
 )
 from swiftsage.swift.backbone import Pretrained, load_pretrained, load_pretrained_tokenizer
+from swiftsage.swift.beam_search import Beam
+from swiftsage.swift.candidates import Candidates
 from swiftsage.swift.config import CT2Config, ModelConfig, SwiftRuntime
 from swiftsage.swift.context import ContextBuilder
 from swiftsage.swift.ct2_convert import (
@@ -122,7 +125,12 @@ class SwiftPolicy:
         return self.contexts(task, executed, look, inventory)
 
     def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]:
-        """Up to ``k`` distinct, non-empty actions per context, best first.
+        """Up to ``k`` distinct, non-empty actions per context, best first (:meth:`rank`)."""
+        return [list(ranked) for ranked in self.rank(contexts, k)]
+
+    def rank(self, contexts: Sequence[str], k: int | None = None) -> list[Candidates]:
+        """Up to ``k`` distinct, non-empty actions per context, best first, each with the
+        probability its beam has under Swift.
 
         Beam search keeps ``max(num_beams, k)`` beams and returns them all; candidates
         that decode to the same text or to nothing are dropped, so a context may get fewer
@@ -131,7 +139,7 @@ class SwiftPolicy:
         k = k or self.num_return_sequences
         beams = max(self.num_beams, k)
         order = sorted(range(len(contexts)), key=lambda i: len(contexts[i]), reverse=True)
-        ranked: list[list[str]] = [[] for _ in contexts]
+        ranked: list[Candidates] = [Candidates() for _ in contexts]
         for start in range(0, len(order), self.batch_size):
             chunk = order[start : start + self.batch_size]
             sources = self.tokenizer(
@@ -140,10 +148,19 @@ class SwiftPolicy:
             generations = self.engine.search(
                 sources, num_beams=beams, max_new_tokens=self.max_new_tokens
             )
-            for index, ids in zip(chunk, generations, strict=True):
-                texts = self.tokenizer.batch_decode(ids, skip_special_tokens=True)
-                ranked[index] = _distinct(texts, k)
+            for index, found in zip(chunk, generations, strict=True):
+                ranked[index] = self._distinct(found, k)
         return ranked
+
+    def _distinct(self, beams: Sequence[Beam], k: int) -> Candidates:
+        """The first ``k`` beams whose decoded text is not empty and not seen before."""
+        texts = self.tokenizer.batch_decode([b.ids for b in beams], skip_special_tokens=True)
+        kept: dict[str, float] = {}
+        for text, beam in zip((t.strip() for t in texts), beams, strict=True):
+            if text and text not in kept:
+                kept[text] = math.exp(beam.log_probability)
+        actions = list(kept)[:k]
+        return Candidates(actions, (kept[a] for a in actions))
 
 
 def load_policy(
@@ -214,11 +231,3 @@ def _require(ct2: CT2Config | None) -> CT2Config:
     if ct2 is None:
         raise ConfigError("runtime=ctranslate2 needs model.ct2 (compute_type, intra_threads)")
     return ct2
-
-
-def _distinct(candidates: Sequence[str], k: int) -> list[str]:
-    kept: list[str] = []
-    for text in (candidate.strip() for candidate in candidates):
-        if text and text not in kept:
-            kept.append(text)
-    return kept[:k]

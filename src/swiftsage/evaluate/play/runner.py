@@ -31,13 +31,16 @@ from swiftsage.evaluate.play.records import (
     unfinished,
 )
 from swiftsage.llm.errors import BudgetExceeded
+from swiftsage.swift.candidates import Candidates
 from swiftsage.tasks import get_task
 
 log = logging.getLogger(__name__)
 
 
 class Proposer(Protocol):
-    def propose(self, contexts: Sequence[str], k: int | None = None) -> list[list[str]]: ...
+    """What ranks Swift's contexts (:class:`~swiftsage.swift.policy.SwiftPolicy`)."""
+
+    def rank(self, contexts: Sequence[str], k: int | None = None) -> list[Candidates]: ...
 
 
 @dataclass
@@ -360,12 +363,12 @@ class Evaluator:
         )
         self.pool.submit(index, (episode.task_id, episode.variation), take_step, request)
 
-    def _propose(self, contexts: dict[int, str]) -> dict[int, list[str]]:
+    def _propose(self, contexts: dict[int, str]) -> dict[int, Candidates]:
         if not contexts:
             return {}
         if self.policy is None:
             raise RuntimeError("an agent asked for Swift candidates but no policy is loaded")
-        ranked = self.policy.propose(list(contexts.values()), self.settings.swift_candidates)
+        ranked = self.policy.rank(list(contexts.values()), self.settings.swift_candidates)
         return dict(zip(contexts, ranked, strict=True))
 
     # -- an episode's end ----------------------------------------------------------------
@@ -458,7 +461,7 @@ def _close_trial(episode: _Episode, retry: Callable[[int], Retry | None]) -> _Cl
     return _Closed(again)
 
 
-def _timed_act(episode: _Episode, candidates: list[str] | None) -> tuple[Decision, float]:
+def _timed_act(episode: _Episode, candidates: Candidates | None) -> tuple[Decision, float]:
     """(On a decision thread.) The agent's decision and the seconds it took."""
     start = time.perf_counter()
     decision = episode.agent.act(episode.loaded, candidates)

@@ -24,6 +24,7 @@ from swiftsage.evaluate.play.runner import Evaluator
 from swiftsage.evaluate.reproduce.bundle import Bundle, recorded_calls
 from swiftsage.evaluate.reproduce.provenance import SIMULATOR_KEY, current_versions
 from swiftsage.llm.cache import CachedResponse, ResponseCache
+from swiftsage.swift.candidates import Candidates
 
 log = logging.getLogger(__name__)
 
@@ -57,9 +58,14 @@ class RecordedSwift:
         self._wants = self._agent.observe(view) is not None
 
     def act(self, view: EnvView, candidates: Sequence[str] | None) -> Decision:
-        recorded = self._steps[self._step].candidates if self._step < len(self._steps) else ()
+        step = self._steps[self._step] if self._step < len(self._steps) else None
         self._step += 1
-        return self._agent.act(view, list(recorded) if self._wants else None)
+        if not self._wants:
+            return self._agent.act(view, None)
+        if step is None:
+            return self._agent.act(view, Candidates())
+        probabilities = step.info.get("candidate_probabilities", ())  # kept by agents using them
+        return self._agent.act(view, Candidates(step.candidates, probabilities))
 
 
 def replay_factory(make_agent: Callable[[], Agent], bundle: Bundle) -> Callable[[], Agent]:
