@@ -96,6 +96,7 @@ def test_a_confident_swift_takes_a_critical_focus_itself(session, compose_run, l
     decision = episode.step(Candidates([focus, "look around"], [0.95, 0.01]))
     assert (decision.module, decision.action, llm_server.count) == ("swift", focus, 0)
     assert decision.info["candidate_probabilities"] == [0.95, 0.01]  # kept for a replay
+    assert decision.info["confident_critical"] is True  # counted by the improvement report
 
 
 def test_an_unsure_swift_still_hands_a_critical_focus_to_sage(session, compose_run, llm_server):
@@ -120,6 +121,7 @@ def test_the_critical_confidence_needs_the_candidates_probabilities(
 def test_the_paper_presets_never_record_candidate_probabilities(session, agent):
     decision = Episode(session, agent).step(Candidates(["look around"], [0.5]))
     assert decision.module == "swift" and "candidate_probabilities" not in decision.info
+    assert "confident_critical" not in decision.info
 
 
 @pytest.mark.parametrize("threshold", ["0", "1.5", "-0.2"])

@@ -268,17 +268,27 @@ def test_sages_share_for_need_leaves_out_the_critical_hand_overs():
     assert costs["sage_share"] == pytest.approx(100 * 6 / 9)
     assert costs["sage_need_share"] == pytest.approx(100 * 2 / 9)
     assert (costs["sage_calls"], costs["critical_calls"]) == (1.5, 1.0)
+    assert costs["swift_critical"] == 0
+
+
+def test_the_critical_actions_swift_took_on_its_confidence_are_counted():
+    confident = StepLog("focus on bowl", "focus on bowl", "obs", 100, 100, "swift",
+                        info={"confident_critical": True})  # fmt: skip
+    plain = StepLog("look around", "look around", "obs", 0, 0, "swift")
+    records = [EpisodeRecord("4-2", v, "swiftsage", "h", "finished", 100, steps)
+               for v, steps in ((0, (plain, confident)), (1, (plain,)))]  # fmt: skip
+    assert episode_costs(records)["swift_critical"] == 0.5
 
 
 def test_the_report_writes_intervals_and_unpriced_costs():
     rows = [
         RoundRow(0, "runs/a", 6, 40.0, 20.0, 60.0, 33.3, 0.0, 66.7, 70.0, 30.0, 20.0, 2.0, 1.0,
-                 4.0, 3000.0, 120.0, None, 0, 0),
+                 0.0, 4.0, 3000.0, 120.0, None, 0, 0),
         RoundRow(1, "runs/b", 6, 45.0, 25.0, 65.0, 50.0, 16.7, 83.3, 90.0, 10.0, 2.5, 0.5, 0.5,
-                 1.0, 800.0, 30.0, 0.0123, 12, 24),
+                 0.5, 1.0, 800.0, 30.0, 0.0123, 12, 24),
     ]  # fmt: skip
     text = improve_markdown(rows, ["a note"])
     row = "| 0 | 6 | 40.0 [20.0, 60.0] | 33.3 [0.0, 66.7] | 70.0 | 30.0 | 20.0 | 2.00 | 1.00 |"
-    assert row + " 4.00 |" in text
+    assert row + " 0.00 | 4.00 |" in text and "| 0.50 | 0.50 | 1.00 |" in text
     assert "| — | 0 | 0 |" in text and "| 0.0123 | 12 | 24 |" in text
     assert "- round 1: `runs/b`" in text and text.rstrip().endswith("a note")

@@ -5,8 +5,8 @@ Swift hands over to Sage when the last ``stuck_window`` rewards sum to 0 (stuck)
 none of its candidates is valid now (invalid), when its choice is a critical action such
 as ``focus on`` and Sage has not run yet (critical; with ``critical_confidence`` set, only
 when Swift's beam gives that action less than that probability), or when the observation
-of Swift's own last action signals an exception. Sage's buffer is then executed action by action;
-it is dropped after ``max_buffer_failures`` consecutive invalid or exception-raising
+of Swift's own last action signals an exception. Sage's buffer is then executed action by
+action; it is dropped after ``max_buffer_failures`` consecutive invalid or exception-raising
 actions, and control returns to Swift when it is empty.
 """
 
@@ -118,6 +118,8 @@ class SwiftSageAgent(SwiftSageLoop):
             valid["candidate_probabilities"] = list(ranked.probabilities)
         if reason is None:
             assert choice is not None  # an invalid choice is a reason to switch
+            if self._is_critical(choice):  # taken on Swift's confidence
+                valid["confident_critical"] = True
             return Decision(choice, "swift", info=self._with_dropped(valid))
         calls, info = self._call_sage(view, reason)
         info["skipped"] = self.buffer.prune(view)
@@ -133,8 +135,7 @@ class SwiftSageAgent(SwiftSageLoop):
         last = view.step
         if choice is None:
             return "invalid"
-        critical = choice.startswith(self._critical) and not self.sage_has_run
-        if critical and not self._sure_of(choice, ranked):
+        if self._is_critical(choice) and not self._sure_of(choice, ranked):
             return "critical"
         swift_acted = last is not None and not self._last_from_buffer
         if swift_acted and last is not None and self.signals_exception(last.observation):
@@ -142,6 +143,9 @@ class SwiftSageAgent(SwiftSageLoop):
         if self.stuck():
             return "stuck"
         return None
+
+    def _is_critical(self, choice: str) -> bool:
+        return choice.startswith(self._critical) and not self.sage_has_run
 
     def _sure_of(self, choice: str, ranked: Candidates) -> bool:
         """Whether Swift may take the critical ``choice`` itself (``critical_confidence``)."""

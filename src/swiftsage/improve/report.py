@@ -3,7 +3,8 @@
 Every figure is recomputed from the round's dev run records: score and success with
 their bootstrap intervals (the run's own results), the share of actions each module took
 (and Sage's share from calls made for a need: not the switch's critical hand-over),
-Sage calls (and the critical ones), LLM calls, prompt and completion tokens and dollars
+Sage calls (and the critical ones), the critical actions Swift took on its own confidence
+(``switch.critical_confidence``), LLM calls, prompt and completion tokens and dollars
 per episode; beside them the examples the round harvested and the harvested examples its
 Swift trained on.
 """
@@ -37,6 +38,7 @@ class RoundRow:
     sage_need_share: float  # % of actions from buffers of Sage calls not made by `critical`
     sage_calls: float  # per episode
     critical_calls: float  # per episode: Sage calls the switch's critical rule made
+    swift_critical: float  # per episode: critical actions Swift took (critical_confidence)
     llm_calls: float  # per episode
     prompt_tokens: float  # per episode
     completion_tokens: float  # per episode
@@ -78,6 +80,7 @@ def episode_costs(records: Sequence[EpisodeRecord]) -> dict[str, float]:
         "sage_need_share": 100 * needed / actions,
         "sage_calls": sum(reason is not None for reason in reasons) / n,
         "critical_calls": reasons.count(CRITICAL) / n,
+        "swift_critical": sum(bool(s.info.get("confident_critical")) for s in steps) / n,
         "llm_calls": len(calls) / n,
         "prompt_tokens": sum(int(c.get("prompt_tokens", 0)) for c in calls) / n,
         "completion_tokens": sum(int(c.get("completion_tokens", 0)) for c in calls) / n,
@@ -110,7 +113,8 @@ def round_row(index: int, folder: Path, results: Results, records: Sequence[Epis
         success_low=overall.success_low, success_high=overall.success_high,
         swift_share=costs["swift_share"], sage_share=costs["sage_share"],
         sage_need_share=costs["sage_need_share"], sage_calls=costs["sage_calls"],
-        critical_calls=costs["critical_calls"], llm_calls=costs["llm_calls"],
+        critical_calls=costs["critical_calls"], swift_critical=costs["swift_critical"],
+        llm_calls=costs["llm_calls"],
         prompt_tokens=costs["prompt_tokens"], completion_tokens=costs["completion_tokens"],
         usd=usd_per_episode(costs, price_model), harvested=harvested, used=used,
     )  # fmt: skip
@@ -124,7 +128,8 @@ def _interval(value: float, low: float | None, high: float | None) -> str:
 
 HEADER = (
     "| Round | Episodes | Score [CI] | Success % [CI] | Swift % | Sage % | Sage % for need "
-    "| Sage calls/ep | critical/ep | LLM calls/ep | Prompt tok/ep | Completion tok/ep | $/ep "
+    "| Sage calls/ep | critical/ep | Swift critical/ep | LLM calls/ep | Prompt tok/ep "
+    "| Completion tok/ep | $/ep "
     "| Harvested | Used |"
 )
 
@@ -138,7 +143,7 @@ def improve_markdown(rows: Sequence[RoundRow], notes: Sequence[str] = ()) -> str
             f"| {r.round} | {r.episodes} | {_interval(r.score, r.score_low, r.score_high)} | "
             f"{_interval(r.success, r.success_low, r.success_high)} | {r.swift_share:.1f} | "
             f"{r.sage_share:.1f} | {r.sage_need_share:.1f} | {r.sage_calls:.2f} | "
-            f"{r.critical_calls:.2f} | {r.llm_calls:.2f} | "
+            f"{r.critical_calls:.2f} | {r.swift_critical:.2f} | {r.llm_calls:.2f} | "
             f"{r.prompt_tokens:,.0f} | {r.completion_tokens:,.0f} | {usd} | {r.harvested:,} | "
             f"{r.used:,} |"
         )
