@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from swiftsage.agents.base import Decision, EpisodeInfo
 from swiftsage.agents.config import StopConfig, SwitchConfig
@@ -113,7 +113,10 @@ class SwiftSageAgent(SwiftSageLoop):
         choice = best_candidate(candidates, test, self.history.last_action)
         reason = self._reason_to_switch(view, choice, ranked)
         self._last_from_buffer = False  # from here on, the step is Swift's unless Sage takes it
-        valid = {"candidates_valid": [test(c) for c in candidates], **validity_info(self.validity)}
+        valid: dict[str, Any] = {
+            "candidates_valid": [test(c) for c in candidates],
+            **validity_info(self.validity),
+        }
         if self._confident is not None:  # what the decision rested on, for a replay
             valid["candidate_probabilities"] = list(ranked.probabilities)
         if reason is None:

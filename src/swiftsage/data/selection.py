@@ -7,10 +7,9 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Protocol, TypeVar
 
+from swiftsage.env.session import SPLITS
 from swiftsage.errors import ConfigError
 from swiftsage.tasks import TaskSpec
-
-SPLITS = ("train", "dev", "test")
 
 
 class HasAction(Protocol):

@@ -13,6 +13,7 @@ from pathlib import Path
 from hydra.utils import instantiate
 
 from swiftsage.config.run import RunConfig
+from swiftsage.env.session import SPLITS
 from swiftsage.errors import SwiftsageError
 from swiftsage.llm.backend import LLM
 from swiftsage.llm.config import BudgetConfig
@@ -23,7 +24,6 @@ from swiftsage.swift.artifact import is_artifact
 from swiftsage.tasks import resolve_tasks
 
 Check = Callable[[RunConfig, Sequence[Stage]], list[str]]
-SPLITS = ("train", "dev", "test")
 
 
 class PreflightError(SwiftsageError):
