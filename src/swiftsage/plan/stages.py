@@ -4,17 +4,16 @@ tokens, price and wall time."""
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import StrEnum
 from pathlib import Path
 
 from swiftsage.config.run import RunConfig
-from swiftsage.data.selection import select_variations
+from swiftsage.data.selection import check_splits, select_variations
 from swiftsage.data.trajectories import TrajectoryStore
-from swiftsage.env.session import SPLITS
 from swiftsage.env.splits import measured_splits
-from swiftsage.errors import ConfigError, SwiftsageError
+from swiftsage.errors import SwiftsageError
 from swiftsage.evaluate.play.records import RunRecords
 from swiftsage.plan.estimates import PerStep, is_paid, per_step, price_usd
 from swiftsage.swift.artifact import is_artifact
@@ -44,13 +43,6 @@ class StagePlan:
         return [head, *(f"              {line}" for line in self.work)]
 
 
-def _known(splits: Iterable[str], key: str) -> None:
-    """Refuse a split the simulator does not have (the preflight then names the fix)."""
-    unknown = sorted(set(splits) - set(SPLITS))
-    if unknown:
-        raise ConfigError(f"{key}: unknown split(s) {unknown}")
-
-
 def _splits(task: TaskSpec) -> Mapping[str, Sequence[int]]:
     """The task's split variations: measured for the pinned simulator, else contiguous
     stand-ins of the paper's split sizes (Table 2)."""
@@ -70,7 +62,7 @@ def prepare_plan(run: RunConfig) -> StagePlan:
     cached = (run.dataset / "dataset").exists() and not run.force
     if cached:
         return StagePlan(Stage.prepare, run.dataset, True, ())
-    _known(run.data.splits, "data.splits")
+    check_splits(run.data.splits)  # prepare's own check (the preflight then names the fix)
     down = run.data.downsample
     wanted = sum(
         len(variations)
@@ -107,7 +99,7 @@ def episode_count(run: RunConfig) -> int:
     protocol = run.eval
     if protocol.episodes:
         return sum(len(v) for v in protocol.episodes.values())
-    _known([protocol.split], "eval.split")
+    check_splits({protocol.split: None})
     limit = protocol.variations_per_task
     sizes = [len(_splits(t)[protocol.split]) for t in resolve_tasks(protocol.tasks)]
     return sum(size if limit is None else min(size, limit) for size in sizes)
