@@ -8,7 +8,6 @@ import pytest
 from helpers.episodes import start_for
 from helpers.llm_server import Reply
 from recipes.evaluate import evaluate
-from swiftsage.agents.original import OriginalSwiftSage
 from swiftsage.agents.swiftsage import SwiftSageAgent
 from swiftsage.env.episode import StepRequest, take_step
 from swiftsage.errors import ConfigError
@@ -131,10 +130,8 @@ def test_a_critical_confidence_outside_0_1_is_refused(compose_run, llm_server, t
 
 
 def test_the_released_switch_refuses_the_critical_confidence(compose_run):
-    cfg = compose_run("switch=original", "switch.critical_confidence=0.9")
-    contexts = ContextBuilder.from_data_config(cfg.data)
     with pytest.raises(ConfigError, match="force_sage_after_swift_focus"):
-        OriginalSwiftSage(contexts, None, cfg.switch, cfg.agent.stop, validity=cfg.switch.validity)
+        compose_run("switch=original", "switch.critical_confidence=0.9")
 
 
 def test_an_exception_after_swifts_action_hands_over(session, agent, llm_server):

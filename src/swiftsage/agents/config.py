@@ -101,6 +101,22 @@ class SwitchConfig:
     critical_confidence: float | None = MISSING
     exception_phrases: list[str] = MISSING
 
+    def __post_init__(self) -> None:
+        threshold = self.critical_confidence
+        if not isinstance(threshold, int | float):  # null (or not set yet)
+            return
+        if not 0 < threshold <= 1:
+            raise ConfigError(
+                f"switch.critical_confidence={threshold}: a probability in (0, 1], or null to "
+                "always hand a critical action to Sage before it has run"
+            )
+        if self.policy == SwitchPolicy.original:
+            raise ConfigError(
+                "switch.critical_confidence is a rule of switch=paper's loop; switch=original "
+                "hands focus actions to Sage by the released forcing rules "
+                "(switch.original.force_sage_after_swift_focus)"
+            )
+
 
 class Part(StrEnum):
     """A run-wide object an agent's constructor takes, built once and shared by every episode."""

@@ -134,12 +134,6 @@ class OriginalSwiftSage(SwiftSageLoop):
                  validity: Validity) -> None:  # fmt: skip
         if switch.original is None:
             raise ConfigError("the released SwiftSage needs switch=original (switch.original)")
-        if switch.critical_confidence is not None:
-            raise ConfigError(
-                "switch.critical_confidence is a rule of switch=paper's loop; switch=original "
-                "hands focus actions to Sage by the released forcing rules "
-                "(switch.original.force_sage_after_swift_focus)"
-            )
         self.contexts = contexts
         self.sage = sage
         self.rules = switch.original

@@ -24,7 +24,6 @@ from swiftsage.classes import named_class
 from swiftsage.env import LOOK_AROUND
 from swiftsage.env.grounding import Validity, validity_info, validity_test
 from swiftsage.env.view import EnvView
-from swiftsage.errors import ConfigError
 from swiftsage.phrases import PhraseMatcher
 from swiftsage.sage.memory import SageState
 from swiftsage.swift.candidates import Candidates
@@ -76,7 +75,7 @@ class SwiftSageAgent(SwiftSageLoop):
             sage, switch.max_buffer_failures, self.signals_exception, self.validity
         )
         self._critical = tuple(switch.critical_prefixes)
-        self._confident = _confidence(switch.critical_confidence)
+        self._confident = switch.critical_confidence
         self.task_id = ""
         self.sage_has_run = False
         self._last_from_buffer = False
@@ -182,15 +181,6 @@ class SwiftSageAgent(SwiftSageLoop):
     def _with_dropped(self, info: dict) -> dict:
         """``info`` with the buffered actions removed since the last decision, if any."""
         return {**info, **self.buffer.take_dropped()}
-
-
-def _confidence(threshold: float | None) -> float | None:
-    if threshold is not None and not 0 < threshold <= 1:
-        raise ConfigError(
-            f"switch.critical_confidence={threshold}: a probability in (0, 1], or null to "
-            "always hand a critical action to Sage before it has run"
-        )
-    return threshold
 
 
 def build_swiftsage(
