@@ -40,7 +40,14 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rounds", type=int, default=3)
     parser.add_argument("--llm", default="gold_expert")
-    parser.add_argument("--variations", type=int, default=4, help="train variations per task")
+    parser.add_argument("--train", type=int, default=6, help="prepared train variations per task")
+    parser.add_argument(
+        "--order",
+        choices=("spread", "first"),
+        default="spread",
+        help="data.variation_order: which train and dev variations are prepared",
+    )
+    parser.add_argument("--variations", type=int, default=6, help="train variations played per task")
     parser.add_argument("--dev", type=int, default=8, help="prepared dev variations per task")
     parser.add_argument("--steps", type=int, default=40, help="episode step limit")
     parser.add_argument("--train-steps", type=int, default=40, help="fine-tune steps per round")
@@ -75,6 +82,7 @@ def run_seed(args: argparse.Namespace, seed: int) -> tuple[RoundRow, RoundRow, b
     cfg = compose_config(
         *TINY, "recipe=improve", f"llm={args.llm}", f"improve.rounds={args.rounds}",
         f"improve.play.variations_per_task={args.variations}", f"eval.step_limit={args.steps}",
+        f"data.splits.train={args.train}", f"data.variation_order={args.order}",
         f"improve.max_steps={args.train_steps}", f"data.splits.dev={args.dev}",
         f"improve.mix.harvested={args.harvested_weight}", "explorer.enabled=false",
         f"switch.critical_confidence={_null(args.critical_confidence)}",

@@ -10,6 +10,8 @@ name: paper
 splits:         # split -> at most this many variations per task (null: all of them)
   train: null   # all train variations left after the variation caps
   dev: 10       # the first 10 dev variations of each task
+variation_order: first   # which ones a split's limit keeps: first (lowest ids) or spread
+                         # (evenly spaced: 6-2's first 12 train variations are all green)
 simplifications: ""         # the gold paths are collected without simplifications
 collect_step_limit: 10000   # moves a gold replay may take
 max_attempts: 3             # replays of a variation whose JVM died

@@ -9,6 +9,7 @@ from helpers.paths import CONF
 from helpers.shipped import compose_config
 from helpers.tiers import COMPOSES_EVERY_OPTION
 from swiftsage.agents.config import AGENT_SCHEMAS, SwitchConfig
+from swiftsage.config.identity import eval_folder, run_identity
 from swiftsage.config.run import RunConfig
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
@@ -190,6 +191,7 @@ def test_a_config_saved_before_keys_were_added_reads_at_their_old_values(compose
         (saved["model"], "runtime"), (saved["model"], "ct2"), (saved["eval"], "published"),
         (saved["switch"], "critical_confidence"),
         (saved["agent"]["build"]["switch"], "critical_confidence"),
+        (saved["data"], "variation_order"),
     ]:  # fmt: skip
         del node[key]
     run = RunConfig.of(OmegaConf.create(saved))
@@ -198,6 +200,21 @@ def test_a_config_saved_before_keys_were_added_reads_at_their_old_values(compose
     assert run.eval.published == []
     assert run.switch.critical_confidence is None
     assert run.agent.build.switch.critical_confidence is None
+    assert run.data.variation_order == "first"
+
+
+def test_a_spread_selection_names_its_own_dataset_and_runs(compose_cfg):
+    """``data.variation_order=first`` (the presets') keeps every folder name it had before
+    the key existed; ``spread`` is other data, so another dataset, Swift and run."""
+    first = RunConfig.of(compose_cfg("agent=swift_only", "data=tiny"))
+    spread = RunConfig.of(
+        compose_cfg("agent=swift_only", "data=tiny", "data.variation_order=spread")
+    )
+    assert "variation_order" not in run_identity(first)["swift"]["data"]
+    assert first.dataset != spread.dataset and first.swift != spread.swift
+    assert eval_folder(first) != eval_folder(spread)
+    with pytest.raises(ConfigCompositionException, match="variation_order"):
+        compose_cfg("data.variation_order=middle")
 
 
 @pytest.mark.parametrize(

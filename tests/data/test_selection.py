@@ -1,12 +1,21 @@
 """Down-sampling: variation caps (against the paper's Table 2) and dropped steps."""
 
+import json
+
 import pytest
 
 from helpers.shipped import shipped
 from swiftsage.data.build import trajectory_examples
+from swiftsage.data.collect import Collector
 from swiftsage.data.formats import V4Formatter
-from swiftsage.data.selection import StepFilter, check_splits, select_variations
+from swiftsage.data.selection import (
+    StepFilter,
+    VariationOrder,
+    check_splits,
+    select_variations,
+)
 from swiftsage.data.trajectories import Trajectory
+from swiftsage.env.pool import EnvPool
 from swiftsage.env.records import StepRecord
 from swiftsage.errors import ConfigError
 from swiftsage.tasks import TASKS, get_task
@@ -49,6 +58,34 @@ def test_per_split_limits_take_the_first_variations():
         "train": [0, 1],
         "dev": [4, 5, 6],
     }
+
+
+def test_spread_limits_take_variations_across_the_split():
+    """6-2's train variations 0–11 ask for green paint and 12–17 for orange: the first 4
+    are all green, 4 spread ones are not."""
+    task = get_task("6-2")
+    splits = {"train": list(range(18)), "dev": list(range(18, 27)), "test": []}
+    limits = {"train": 4, "dev": 20}
+    spread = select_variations(task, splits, limits, {}, 1, VariationOrder.spread)
+    assert spread == {"train": [0, 4, 9, 13], "dev": list(range(18, 27))}
+    assert select_variations(task, splits, limits, {}, 1)["train"] == [0, 1, 2, 3]
+    six = select_variations(task, splits, {"train": 6}, {}, 1, VariationOrder.spread)
+    assert six["train"] == [0, 3, 6, 9, 12, 15]
+
+
+def test_the_collector_plans_with_the_order_it_is_given(tmp_path):
+    """The plan reads the split ids from ``catalog.json`` (no simulator) and spreads them."""
+    catalog = {"6-2": {"train": list(range(18)), "dev": list(range(18, 27)), "test": []}}
+    (tmp_path / "catalog.json").write_text(json.dumps(catalog))
+    collector = Collector(tmp_path, _no_simulator, progress=False)
+    tasks, limits = [get_task("6-2")], {"train": 4}
+    assert collector.plan(tasks, limits, {}, 1)["6-2"]["train"] == [0, 1, 2, 3]
+    spread = collector.plan(tasks, limits, {}, 1, VariationOrder.spread)
+    assert spread["6-2"]["train"] == [0, 4, 9, 13]
+
+
+def _no_simulator() -> EnvPool:
+    raise AssertionError("the plan must not start a simulator when the catalog is on disk")
 
 
 @pytest.mark.parametrize(

@@ -45,6 +45,7 @@ ADDED_KEYS: dict[str, AddedValue] = {
     "episodes": {},  # eval/
     "step_limits": {},  # eval/
     "limit_moves": True,  # eval/
+    "variation_order": "first",  # data/
 }
 
 

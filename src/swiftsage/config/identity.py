@@ -70,7 +70,10 @@ def run_identity(run: RunConfig) -> dict[str, Any]:
         "env": {"deterministic": run.env.deterministic},
     }
     if run.agent.uses_swift:
-        identity["swift"] = {"model": swift_identity(run.model), "data": plain(run.data)}
+        identity["swift"] = {
+            "model": swift_identity(run.model),
+            "data": without_added(plain(run.data)),
+        }
     if run.agent.uses_llm:
         # how calls are paced does not change what is played
         llm = redact_secrets(plain(run.llm))

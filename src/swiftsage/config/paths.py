@@ -15,6 +15,7 @@ from importlib.metadata import version
 from pathlib import Path
 from typing import Any
 
+from swiftsage.config.added import without_added
 from swiftsage.data.config import DataConfig
 from swiftsage.env.config import EnvConfig
 from swiftsage.env.session import DETERMINISTIC_RULES
@@ -42,7 +43,7 @@ def trajectory_store_dir(artifacts: Path, data: DataConfig, env: EnvConfig) -> P
 def dataset_dir(artifacts: Path, data: DataConfig, env: EnvConfig) -> Path:
     """The prepared dataset ``data`` describes, the hash covering everything that shapes
     its examples."""
-    key = asdict(data)
+    key = without_added(asdict(data))
     key.pop("name")
     key["tasks"] = [t.task_id for t in resolve_tasks(data.tasks)]
     key["trajectories"] = trajectory_store_dir(artifacts, data, env).name

@@ -15,7 +15,7 @@ from typing import cast
 from tqdm.auto import tqdm
 
 from swiftsage import jsonl
-from swiftsage.data.selection import select_variations
+from swiftsage.data.selection import VariationOrder, select_variations
 from swiftsage.data.trajectories import Trajectory, TrajectoryStore
 from swiftsage.env import EnvPool, ScienceWorldSession, StepRecord, task_splits
 from swiftsage.tasks import TaskSpec, get_task
@@ -150,11 +150,12 @@ class Collector:
         splits: Mapping[str, int | None],
         variation_caps: Mapping[str, int],
         seed: int,
+        order: VariationOrder = VariationOrder.first,
     ) -> dict[str, dict[str, list[int]]]:
         """``{task_id: {split: [variation, …]}}`` after the variation caps."""
         catalog = self.catalog(tasks)
         return {
-            t.task_id: select_variations(t, catalog[t.task_id], splits, variation_caps, seed)
+            t.task_id: select_variations(t, catalog[t.task_id], splits, variation_caps, seed, order)
             for t in tasks
         }
 

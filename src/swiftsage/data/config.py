@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from omegaconf import MISSING
 
 from swiftsage.data.formats import DataFormat
+from swiftsage.data.selection import VariationOrder
 from swiftsage.tasks import TASK_IDS
 
 
@@ -32,6 +33,7 @@ class DataConfig:
     name: str = MISSING
     tasks: list[str] = field(default_factory=lambda: list(TASK_IDS))  # every task
     splits: dict[str, int | None] = MISSING
+    variation_order: VariationOrder = MISSING
     simplifications: str = MISSING
     collect_step_limit: int = MISSING
     max_attempts: int = MISSING

@@ -65,7 +65,9 @@ def prepare_data(
     collector = Collector(trajectories, lambda: open_pool(env, worlds_per_jvm=1), progress=progress)
     try:
         down = data.downsample
-        selection = collector.plan(tasks, data.splits, down.variation_caps, down.seed)
+        selection = collector.plan(
+            tasks, data.splits, down.variation_caps, down.seed, data.variation_order
+        )
         report = collector.collect(
             selection,
             simplifications=data.simplifications,

@@ -68,7 +68,12 @@ def prepare_plan(run: RunConfig) -> StagePlan:
         len(variations)
         for t in resolve_tasks(run.data.tasks)
         for variations in select_variations(
-            t, _splits(t), run.data.splits, down.variation_caps, down.seed
+            t,
+            _splits(t),
+            run.data.splits,
+            down.variation_caps,
+            down.seed,
+            run.data.variation_order,
         ).values()
     )
     have = len(TrajectoryStore(run.trajectories).keys())
