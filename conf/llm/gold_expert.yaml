@@ -7,7 +7,7 @@ defaults:
   - _self_
 
 name: gold_expert
-model: gold_expert/gold-path-v3   # v3 writes qualified pours as POUR(a, b); earlier cached answers are not reused
+model: gold_expert/gold-path-v4   # v4 reads `pour a into b` as its own pour; earlier cached answers are not reused
 max_tokens: 256
 custom_provider:
   _target_: swiftsage.improve.expert_llm.GoldPathExpertLLM

@@ -32,6 +32,7 @@ from swiftsage.improve.expert import (
     GoldPathExpert,
     expert_path,
     grounding_line,
+    normalise,
     pour_objects,
     progress,
 )
@@ -89,6 +90,15 @@ def test_the_experts_progress_skips_moves_only():
     assert progress(path, ["go to hallway", "go to outside", "wait1"]) == 1  # not past the focus
     assert progress(path, ["focus on baby elephant"]) == 2  # a skipped move is no missing step
     assert progress(path, ["teleport to outside", "focus on baby elephant", "wait1"]) == 3
+
+
+def test_the_experts_progress_counts_the_pours_sage_wrote_with_into():
+    """Sage's action table writes ``POUR(a, b)`` as ``pour a into b``; the gold path says
+    ``pour a in b``. Both are one pour: the expert must not ask for it again."""
+    red = "cup containing red paint in art studio"
+    path = ["teleport to art studio", f"pour {red} in jug", "mix jug"]
+    assert progress(path, ["teleport to art studio", f"pour {red} into jug"]) == 2
+    assert normalise(f"pour {red} into jug") == f"pour {red} in jug"
 
 
 def test_the_expert_writes_a_pour_between_qualified_objects_as_a_call(compose_run, tmp_path):

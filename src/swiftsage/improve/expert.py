@@ -40,12 +40,20 @@ _ROOM = re.compile(r"^Current location: (.+)$", re.MULTILINE)
 SKIPPED_PREFIXES = (LOOK_AROUND, "open door", "close door")
 _POUR = "pour "
 _IN = " in "
+_INTO = " into "
 
 
 def normalise(action: str) -> str:
-    """One spelling for a move: ``go to X`` is ``teleport to X`` in the easy setting."""
+    """One spelling per action: ``go to X`` is ``teleport to X`` in the easy setting, and
+    ``pour A into B`` (how Sage's action table writes ``POUR(A, B)``) is the gold path's
+    ``pour A in B``; the simulator accepts both."""
     action = " ".join(action.strip().split())
-    return "teleport to " + action[len("go to ") :] if action.startswith("go to ") else action
+    if action.startswith("go to "):
+        return "teleport to " + action[len("go to ") :]
+    if action.startswith(_POUR) and _INTO in action:
+        head, _, container = action.rpartition(_INTO)
+        return f"{head}{_IN}{container}"
+    return action
 
 
 def expert_steps(trajectory: Trajectory) -> list[tuple[str, str]]:
