@@ -38,7 +38,7 @@ from swiftsage.improve.expert import (
 )
 from swiftsage.improve.harvest import EmptyHarvest, harvest_round, replay_all, require_examples
 from swiftsage.improve.mixing import mix_dataset, oracle_pairs
-from swiftsage.improve.report import RoundRow, episode_costs, improve_markdown
+from swiftsage.improve.report import RoundRow, TaskRow, episode_costs, improve_markdown
 from swiftsage.sage.actions import ActionTable
 from swiftsage.sage.memory import SageState
 from swiftsage.sage.parser import parse_actions
@@ -257,6 +257,12 @@ def test_the_loop_runs_a_round_and_reuses_it(compose_cfg, tiny_stack, tmp_path):
     assert [r.round for r in rows] == [0, 1] and rows[1].harvested > 0 and rows[1].used > 0
     text = (tmp_path / "out" / "improve.md").read_text()
     assert "| 1 |" in text and (tmp_path / "out" / "improve.png").stat().st_size > 0
+    for row in rows:  # the per-task rows add up to the round's own figures
+        assert sum(t.episodes for t in row.tasks) == row.episodes
+        calls = sum(t.llm_calls * t.episodes for t in row.tasks) / row.episodes
+        assert calls == pytest.approx(row.llm_calls)
+    assert {t.task for t in rows[0].tasks} == {"4-2", "7-1", "6-2"}
+    assert "| Round | " + " | ".join(t.task for t in rows[0].tasks) + " |" in text
     assert "paired" in (tmp_path / "out" / "round_1" / "report.md").read_text().lower()
     config = (Path(rows[1].run) / "config.yaml").read_text()
     assert "_improve1" in config and "Pretrained" in config
@@ -297,7 +303,13 @@ def test_the_report_writes_intervals_and_unpriced_costs():
         RoundRow(1, "runs/b", 6, 45.0, 25.0, 65.0, 50.0, 16.7, 83.3, 90.0, 10.0, 2.5, 0.5, 0.5,
                  0.5, 1.0, 800.0, 30.0, 0.0123, 12, 24),
     ]  # fmt: skip
+    rows[0] = replace(rows[0], tasks=(TaskRow("4-2", 3, 50.0, 4.0, 25.0, 2.0),
+                                      TaskRow("6-2", 3, 30.0, 12.5, 40.0, 6.0)))  # fmt: skip
+    rows[1] = replace(rows[1], tasks=(TaskRow("6-2", 3, 45.0, 6.0, 10.0, 1.0),))
     text = improve_markdown(rows, ["a note"])
+    assert "| Round | 4-2 | 6-2 |" in text
+    assert "| 0 | 50.0 · 4.0 · 25.0 · 2.00 | 30.0 · 12.5 · 40.0 · 6.00 |" in text
+    assert "| 1 | — | 45.0 · 6.0 · 10.0 · 1.00 |" in text
     row = "| 0 | 6 | 40.0 [20.0, 60.0] | 33.3 [0.0, 66.7] | 70.0 | 30.0 | 20.0 | 2.00 | 1.00 |"
     assert row + " 0.00 | 4.00 |" in text and "| 0.50 | 0.50 | 1.00 |" in text
     assert "| — | 0 | 0 |" in text and "| 0.0123 | 12 | 24 |" in text

@@ -21,6 +21,18 @@ from swiftsage.evaluate.results.tables import Results
 
 
 @dataclass(frozen=True)
+class TaskRow:
+    """One task's dev episodes in one round: where a round's LLM calls went."""
+
+    task: str
+    episodes: int
+    score: float
+    actions: float  # per episode
+    sage_share: float  # % of actions from Sage's buffers
+    llm_calls: float  # per episode
+
+
+@dataclass(frozen=True)
 class RoundRow:
     """One round's Swift, evaluated inside the agent on the dev episodes."""
 
@@ -45,6 +57,7 @@ class RoundRow:
     usd: float | None  # per episode: recorded prices, else ``price_model``'s, else None
     harvested: int  # new examples this round's play gave (0 for round 0)
     used: int  # harvested examples (with repeats) in this round's training split
+    tasks: tuple[TaskRow, ...] = ()  # per task, in the results' order
 
 
 CRITICAL = "critical"  # the switch's reason for a hand-over Swift's skill cannot avoid
@@ -117,7 +130,18 @@ def round_row(index: int, folder: Path, results: Results, records: Sequence[Epis
         llm_calls=costs["llm_calls"],
         prompt_tokens=costs["prompt_tokens"], completion_tokens=costs["completion_tokens"],
         usd=usd_per_episode(costs, price_model), harvested=harvested, used=used,
+        tasks=task_rows(results, records),
     )  # fmt: skip
+
+
+def task_rows(results: Results, records: Sequence[EpisodeRecord]) -> tuple[TaskRow, ...]:
+    """Each task's score (the results'), actions, Sage's share and LLM calls per episode."""
+    rows = []
+    for task in results.tasks:
+        costs = episode_costs([r for r in records if r.task_id == task.name])
+        rows.append(TaskRow(task.name, task.episodes, task.score, task.actions,
+                            costs["sage_share"], costs["llm_calls"]))  # fmt: skip
+    return tuple(rows)
 
 
 def _interval(value: float, low: float | None, high: float | None) -> str:
@@ -147,10 +171,31 @@ def improve_markdown(rows: Sequence[RoundRow], notes: Sequence[str] = ()) -> str
             f"{r.prompt_tokens:,.0f} | {r.completion_tokens:,.0f} | {usd} | {r.harvested:,} | "
             f"{r.used:,} |"
         )
+    lines += _task_table(rows)
     lines += ["", "Dev runs (`recipe=report` reads them):", ""]
     lines += [f"- round {r.round}: `{r.run}`" for r in rows]
     lines += ["", *notes] if notes else []
     return "\n".join(lines) + "\n"
+
+
+def _task_table(rows: Sequence[RoundRow]) -> list[str]:
+    """Rounds × tasks: score, actions/ep, Sage % and LLM calls/ep of each task."""
+    tasks = list(dict.fromkeys(t.task for r in rows for t in r.tasks))
+    if not tasks:
+        return []
+    lines = ["", "Per task (score · actions/ep · Sage % · LLM calls/ep):", "",
+             "| Round | " + " | ".join(tasks) + " |", "|---:|" + "---|" * len(tasks)]  # fmt: skip
+    for r in rows:
+        by_task = {t.task: t for t in r.tasks}
+        cells = [_task_cell(by_task.get(task)) for task in tasks]
+        lines.append(f"| {r.round} | " + " | ".join(cells) + " |")
+    return lines
+
+
+def _task_cell(row: TaskRow | None) -> str:
+    if row is None:
+        return "—"
+    return f"{row.score:.1f} · {row.actions:.1f} · {row.sage_share:.1f} · {row.llm_calls:.2f}"
 
 
 def plot_rounds(rows: Sequence[RoundRow], path: Path) -> Path:
@@ -201,10 +246,17 @@ def log_rounds(logger: Mapping[str, Any], rows: Sequence[RoundRow], plot: Path, 
         dir=str(save_dir), config=config, reinit="finish_previous", job_type="improve",
     )  # fmt: skip
     for row in rows:
-        metrics = {k: v for k, v in asdict(row).items() if k != "run" and v is not None}
+        metrics = {k: v for k, v in _flat(row).items() if k != "run" and v is not None}
+        for task in row.tasks:
+            metrics |= {f"{task.task}/{k}": v for k, v in asdict(task).items() if k != "task"}
         run.log({f"improve/{k}": v for k, v in metrics.items()}, step=row.round)
-    columns: list[str | int] = [k for k in asdict(rows[0])] if rows else []
+    columns: list[str | int] = list(_flat(rows[0])) if rows else []
     run.log({"improve/rounds": wandb.Table(columns=columns,
-                                           data=[list(asdict(r).values()) for r in rows]),
+                                           data=[list(_flat(r).values()) for r in rows]),
              "improve/curves": wandb.Image(str(plot))})  # fmt: skip
     run.finish()
+
+
+def _flat(row: RoundRow) -> dict[str, Any]:
+    """The round's own figures, without its per-task rows."""
+    return {k: v for k, v in asdict(row).items() if k != "tasks"}
