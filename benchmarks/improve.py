@@ -1,16 +1,18 @@
 """The improvement loop offline: does Swift need Sage less after each round?
 
-    python benchmarks/improve.py [--rounds 3] [--llm gold_expert] [--variations 4]
-                                 [--dev 8] [--steps 40] [--train-steps 40]
-                                 [--harvested-weight 2] [--critical-confidence P]
-                                 [--seeds 0,1,2] [EXTRA_OVERRIDE …]
+    python benchmarks/improve.py [--rounds 3] [--llm gold_expert] [--train 6]
+                                 [--order spread] [--variations 6] [--dev 8] [--steps 40]
+                                 [--train-steps 40] [--harvested-weight 2]
+                                 [--critical-confidence P] [--seeds 0,1,2]
+                                 [EXTRA_OVERRIDE …]
 
-Runs ``recipe=improve`` on the tiny stack (data=tiny with ``--dev`` dev variations per
-task, the t5_tiny Swift trained on the CPU by the recipes for 100 steps, reused once made
-under ``artifacts/``): ``--rounds`` rounds of SwiftSage playing ``--variations`` train
-variations per task (data=tiny prepares 4), harvesting, fine-tuning for ``--train-steps``
-optimizer steps on the oracle data with each harvested example ``--harvested-weight``
-times, and evaluating on the prepared dev variations. Sage's
+Runs ``recipe=improve`` on the tiny stack (data=tiny with ``--train`` train and ``--dev``
+dev variations per task, chosen by ``--order``: ``spread`` evenly over each split, or its
+``first`` ones; the t5_tiny Swift trained on the CPU by the recipes for 100 steps, reused
+once made under ``artifacts/``): ``--rounds`` rounds of SwiftSage playing ``--variations``
+of the prepared train variations per task, harvesting, fine-tuning for
+``--train-steps`` optimizer steps on the oracle data with each harvested example
+``--harvested-weight`` times, and evaluating on the prepared dev variations. Sage's
 LLM is ``--llm``: the gold-path expert by default (``llm=gold_expert``, the imitation
 loop's expert, not a model), or e.g. ``smollm2_local`` (a real 135M LLM, slow on a CPU).
 With ``--critical-confidence P`` Swift takes a critical action (``focus on``) itself when
@@ -47,7 +49,9 @@ def main() -> None:
         default="spread",
         help="data.variation_order: which train and dev variations are prepared",
     )
-    parser.add_argument("--variations", type=int, default=6, help="train variations played per task")
+    parser.add_argument(
+        "--variations", type=int, default=6, help="prepared train variations played per task"
+    )
     parser.add_argument("--dev", type=int, default=8, help="prepared dev variations per task")
     parser.add_argument("--steps", type=int, default=40, help="episode step limit")
     parser.add_argument("--train-steps", type=int, default=40, help="fine-tune steps per round")
