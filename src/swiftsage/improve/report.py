@@ -6,7 +6,8 @@ their bootstrap intervals (the run's own results), the share of actions each mod
 Sage calls (and the critical ones), the critical actions Swift took on its own confidence
 (``switch.critical_confidence``), LLM calls, prompt and completion tokens and dollars
 per episode; beside them the examples the round harvested and the harvested examples its
-Swift trained on.
+Swift trained on. A per-task table splits each round's score, actions, Sage's share and
+LLM calls by task.
 """
 
 from __future__ import annotations
