@@ -79,7 +79,8 @@ def test_the_collector_plans_with_the_order_it_is_given(tmp_path):
     (tmp_path / "catalog.json").write_text(json.dumps(catalog))
     collector = Collector(tmp_path, _no_simulator, progress=False)
     tasks, limits = [get_task("6-2")], {"train": 4}
-    assert collector.plan(tasks, limits, {}, 1)["6-2"]["train"] == [0, 1, 2, 3]
+    first = collector.plan(tasks, limits, {}, 1, VariationOrder.first)
+    assert first["6-2"]["train"] == [0, 1, 2, 3]
     spread = collector.plan(tasks, limits, {}, 1, VariationOrder.spread)
     assert spread["6-2"]["train"] == [0, 4, 9, 13]
 

@@ -150,7 +150,7 @@ class Collector:
         splits: Mapping[str, int | None],
         variation_caps: Mapping[str, int],
         seed: int,
-        order: VariationOrder = VariationOrder.first,
+        order: VariationOrder,
     ) -> dict[str, dict[str, list[int]]]:
         """``{task_id: {split: [variation, …]}}`` after the variation caps."""
         catalog = self.catalog(tasks)
